@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.25)
+project(lbrm VERSION 0.1.0 DESCRIPTION "modeling and simulation of redundant light-weight robots"
+        LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(LBRM_WERROR "treat warnings as errors" OFF)
+option(LBRM_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LBRM_FUZZ "build the libFuzzer targets (needs clang)" OFF)
+option(LBRM_TESTS "build the tests" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow=local)
+if(LBRM_WERROR)
+    add_compile_options(-Werror)
+endif()
+if(LBRM_SANITIZE)
+    add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                        -fno-sanitize-recover=undefined)
+    add_link_options(-fsanitize=address,undefined)
+endif()
+
+list(APPEND CMAKE_PREFIX_PATH /usr/share/pegtl/cmake)
+find_package(pegtl 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# The stdlib is embedded in the binary: every stdlib/*.lbr becomes a string in a generated file.
+file(GLOB_RECURSE LBRM_STDLIB_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/stdlib/*.lbr
+     ${PROJECT_SOURCE_DIR}/stdlib/package.order ${PROJECT_SOURCE_DIR}/stdlib/*/package.order)
+set(LBRM_STDLIB_CPP ${PROJECT_BINARY_DIR}/generated/embedded_stdlib.cpp)
+add_custom_command(
+    OUTPUT ${LBRM_STDLIB_CPP}
+    COMMAND ${CMAKE_COMMAND} -DSTDLIB_DIR=${PROJECT_SOURCE_DIR}/stdlib -DOUTPUT=${LBRM_STDLIB_CPP}
+            -P ${PROJECT_SOURCE_DIR}/runtime/cli/embed_stdlib.cmake
+    DEPENDS ${LBRM_STDLIB_FILES} ${PROJECT_SOURCE_DIR}/runtime/cli/embed_stdlib.cmake
+    COMMENT "embedding stdlib")
+
+file(GLOB_RECURSE LBRM_LANG_SOURCES CONFIGURE_DEPENDS lang/*.cpp)
+add_library(lbrm_lang STATIC ${LBRM_LANG_SOURCES})
+target_include_directories(lbrm_lang PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lbrm_lang PUBLIC taocpp::pegtl fmt::fmt Eigen3::Eigen)
+
+file(GLOB LBRM_CLI_SOURCES CONFIGURE_DEPENDS runtime/cli/*.cpp)
+list(FILTER LBRM_CLI_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+add_library(lbrm_cli STATIC ${LBRM_CLI_SOURCES} ${LBRM_STDLIB_CPP})
+target_link_libraries(lbrm_cli PUBLIC lbrm_lang)
+target_compile_definitions(lbrm_cli PRIVATE LBRM_VERSION="${PROJECT_VERSION}")
+
+add_executable(lbrm runtime/cli/main.cpp)
+target_link_libraries(lbrm PRIVATE lbrm_cli)
+
+if(LBRM_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()

@@ -1,0 +1,43 @@
+// Flattening: class name -> flat model (flat_model.hpp).
+//
+// Instantiates the class (Modelica 3.6 chapter 5 lookup, chapter 7 inheritance and modification),
+// evaluates structural parameters, expands arrays to scalars, unrolls for-equations, selects
+// parameter if-branches, builds connection sets (chapter 9: potentials equal, flows summing to
+// zero under the inside/outside sign rule, unconnected flows zero), and checks the balance.
+#pragma once
+
+#include "lang/flatten/flat_model.hpp"
+#include "lang/sema/library.hpp"
+#include "lang/syntax/diagnostics.hpp"
+
+#include <cstdint>
+#include <iosfwd>
+#include <optional>
+#include <string_view>
+
+namespace lbrm::flatten {
+
+struct FlattenLimits {
+    std::int64_t max_scalars = 50'000'000;  ///< flat variables; checked before allocating
+    std::size_t max_instance_depth = 100;   ///< nested components (catches `model A A a; end A;`)
+};
+
+/// Flattens `class_name` (fully qualified). Returns nullopt if any error was reported.
+std::optional<flat::FlatModel> flatten_class(sema::Library& lib, std::string_view class_name,
+                                             syntax::Diagnostics& diags,
+                                             const FlattenLimits& limits = {});
+
+/// The counts `lbrm check` prints.
+struct ModelCounts {
+    std::int64_t unknowns = 0;       ///< continuous and discrete variables (not parameters)
+    std::int64_t equations = 0;      ///< scalar equations (not initial)
+    std::int64_t states = 0;         ///< variables appearing differentiated
+    std::int64_t parameters = 0;     ///< parameters and constants
+    std::int64_t initial_equations = 0;
+};
+ModelCounts count(const flat::FlatModel& model);
+
+/// Stable, readable Modelica-like text of the flat model (the golden format of tests/lang).
+void print_flat(const flat::FlatModel& model, std::ostream& out);
+
+}  // namespace lbrm::flatten
