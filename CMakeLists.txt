@@ -41,10 +41,29 @@ add_custom_command(
     DEPENDS ${LBRM_STDLIB_FILES} ${PROJECT_SOURCE_DIR}/runtime/cli/embed_stdlib.cmake
     COMMENT "embedding stdlib")
 
-file(GLOB_RECURSE LBRM_LANG_SOURCES CONFIGURE_DEPENDS lang/*.cpp)
-add_library(lbrm_lang STATIC ${LBRM_LANG_SOURCES})
-target_include_directories(lbrm_lang PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lbrm_lang PUBLIC taocpp::pegtl fmt::fmt Eigen3::Eigen)
+# One static library per front-end module, layered: syntax <- library, evaluate <- flatten.
+# Sources are globbed so a module's owner can add files without touching this file.
+function(lbrm_module name)
+    cmake_parse_arguments(M "" "" "DIRS;DEPS" ${ARGN})
+    set(srcs)
+    foreach(dir ${M_DIRS})
+        file(GLOB_RECURSE found CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.cpp)
+        list(APPEND srcs ${found})
+    endforeach()
+    if(NOT srcs)  # a module whose files are not written yet
+        set(srcs ${PROJECT_SOURCE_DIR}/lang/syntax/empty_module.cpp)
+    endif()
+    add_library(${name} STATIC ${srcs})
+    target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${name} PUBLIC ${M_DEPS})
+endfunction()
+
+lbrm_module(lbrm_syntax DIRS lang/syntax DEPS taocpp::pegtl fmt::fmt)
+lbrm_module(lbrm_library DIRS lang/library DEPS lbrm_syntax)
+lbrm_module(lbrm_evaluate DIRS lang/evaluate DEPS lbrm_syntax)
+lbrm_module(lbrm_flatten DIRS lang/sema lang/flatten DEPS lbrm_library lbrm_evaluate)
+add_library(lbrm_lang INTERFACE)
+target_link_libraries(lbrm_lang INTERFACE lbrm_flatten Eigen3::Eigen)
 
 file(GLOB LBRM_CLI_SOURCES CONFIGURE_DEPENDS runtime/cli/*.cpp)
 list(FILTER LBRM_CLI_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")

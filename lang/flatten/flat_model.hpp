@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
-namespace lbrm::sema {
-struct Value;  // sema/value.hpp
+namespace lbrm::evaluate {
+struct Value;  // evaluate/value.hpp
 }
 
 namespace lbrm::flat {
@@ -85,7 +85,7 @@ enum class Builtin {
 struct Expr {
     ExprKind kind = ExprKind::Constant;
     Span span;
-    std::shared_ptr<const sema::Value> value;  ///< Constant
+    std::shared_ptr<const evaluate::Value> value;  ///< Constant
     std::int32_t index = -1;             ///< Var, Local, Iterator, user Call, Reduction
     Op op = Op::Add;                     ///< Unary, Binary
     Builtin builtin = Builtin::None;     ///< Call, Reduction
@@ -93,7 +93,7 @@ struct Expr {
 };
 
 // ---------------------------------------------------------------------------------------------
-// Functions: kept whole (not scalarized), interpreted at compile time by sema/evaluate and
+// Functions: kept whole (not scalarized), interpreted at compile time by evaluate/ and
 // compiled later by the runtime.
 
 // clang-format off

@@ -7,7 +7,7 @@
 #pragma once
 
 #include "lang/flatten/flat_model.hpp"
-#include "lang/sema/library.hpp"
+#include "lang/library/library.hpp"
 #include "lang/syntax/diagnostics.hpp"
 
 #include <cstdint>
@@ -23,7 +23,7 @@ struct FlattenLimits {
 };
 
 /// Flattens `class_name` (fully qualified). Returns nullopt if any error was reported.
-std::optional<flat::FlatModel> flatten_class(sema::Library& lib, std::string_view class_name,
+std::optional<flat::FlatModel> flatten_class(library::Library& lib, std::string_view class_name,
                                              syntax::Diagnostics& diags,
                                              const FlattenLimits& limits = {});
 

@@ -16,7 +16,7 @@
 #include <string_view>
 #include <vector>
 
-namespace lbrm::sema {
+namespace lbrm::library {
 
 class Library {
 public:
@@ -58,4 +58,4 @@ private:
     syntax::Diagnostics& diags_;
 };
 
-}  // namespace lbrm::sema
+}  // namespace lbrm::library

@@ -1,0 +1,2 @@
+// The `lbrm` command (placeholder until the command line lands).
+int main() { return 0; }
