@@ -41,7 +41,7 @@ add_custom_command(
     DEPENDS ${LBRM_STDLIB_FILES} ${PROJECT_SOURCE_DIR}/runtime/cli/embed_stdlib.cmake
     COMMENT "embedding stdlib")
 
-# One static library per front-end module, layered: syntax <- library, evaluate <- flatten.
+# One static library per front-end module, layered: syntax <- library, expr <- flatten.
 # Sources are globbed so a module's owner can add files without touching this file.
 function(lbrm_module name)
     cmake_parse_arguments(M "" "" "DIRS;DEPS" ${ARGN})
@@ -60,8 +60,8 @@ endfunction()
 
 lbrm_module(lbrm_syntax DIRS lang/syntax DEPS taocpp::pegtl fmt::fmt)
 lbrm_module(lbrm_library DIRS lang/library DEPS lbrm_syntax)
-lbrm_module(lbrm_evaluate DIRS lang/evaluate DEPS lbrm_syntax)
-lbrm_module(lbrm_flatten DIRS lang/sema lang/flatten DEPS lbrm_library lbrm_evaluate)
+lbrm_module(lbrm_expr DIRS lang/expr DEPS lbrm_syntax)
+lbrm_module(lbrm_flatten DIRS lang/sema lang/flatten DEPS lbrm_library lbrm_expr)
 add_library(lbrm_lang INTERFACE)
 target_link_libraries(lbrm_lang INTERFACE lbrm_flatten Eigen3::Eigen)
 

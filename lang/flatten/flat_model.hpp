@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
-namespace lbrm::evaluate {
-struct Value;  // evaluate/value.hpp
+namespace lbrm::expr {
+struct Value;  // expr/value.hpp
 }
 
 namespace lbrm::flat {
@@ -85,7 +85,7 @@ enum class Builtin {
 struct Expr {
     ExprKind kind = ExprKind::Constant;
     Span span;
-    std::shared_ptr<const evaluate::Value> value;  ///< Constant
+    std::shared_ptr<const expr::Value> value;  ///< Constant
     std::int32_t index = -1;             ///< Var, Local, Iterator, user Call, Reduction
     Op op = Op::Add;                     ///< Unary, Binary
     Builtin builtin = Builtin::None;     ///< Call, Reduction
@@ -93,7 +93,7 @@ struct Expr {
 };
 
 // ---------------------------------------------------------------------------------------------
-// Functions: kept whole (not scalarized), interpreted at compile time by evaluate/ and
+// Functions: kept whole (not scalarized), interpreted at compile time by expr/ and
 // compiled later by the runtime.
 
 // clang-format off

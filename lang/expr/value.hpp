@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace lbrm::evaluate {
+namespace lbrm::expr {
 
 using flat::ScalarType;
 
@@ -43,5 +43,5 @@ struct Value {
 /// Modelica-style text of a value: `3`, `2.5`, `true`, `"s"`, `{1, 2}`, `E.a` (needs enums).
 std::string to_string(const Value& v, const std::vector<flat::EnumType>* enums = nullptr);
 
-}  // namespace lbrm::evaluate
+}  // namespace lbrm::expr
 

@@ -7,14 +7,14 @@
 #pragma once
 
 #include "lang/flatten/flat_model.hpp"
-#include "lang/evaluate/value.hpp"
+#include "lang/expr/value.hpp"
 #include "lang/syntax/diagnostics.hpp"
 
 #include <cstdint>
 #include <optional>
 #include <vector>
 
-namespace lbrm::evaluate {
+namespace lbrm::expr {
 
 struct EvalLimits {
     std::size_t max_call_depth = 256;
@@ -50,4 +50,4 @@ std::optional<std::vector<Value>> call_function(std::int32_t index, const std::v
 /// or parameter (used to decide whether an if-equation condition selects a branch statically).
 bool is_constant_structure(const flat::Expr& e, const std::vector<flat::Variable>& vars);
 
-}  // namespace lbrm::evaluate
+}  // namespace lbrm::expr
