@@ -1,0 +1,26 @@
+# tests/lang: one ctest case per .lbr file (`lang.<folder>.<case>`), run by run_case.py against
+# the expectations in the file's comments. Files under a folder or with a name starting with `_`
+# are support files (libraries read through --lib), not cases.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+file(GLOB_RECURSE lang_cases CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+     ${CMAKE_CURRENT_SOURCE_DIR}/*.lbr)
+foreach(case ${lang_cases})
+    if(case MATCHES "(^|/)_")
+        continue()
+    endif()
+    string(REGEX REPLACE "\\.lbr$" "" name ${case})
+    string(REPLACE "/" "." name ${name})
+    add_test(NAME lang.${name}
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_case.py
+                     --lbrm $<TARGET_FILE:lbrm> ${CMAKE_CURRENT_SOURCE_DIR}/${case}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(lang.${name} PROPERTIES LABELS lang TIMEOUT 120)
+endforeach()
+
+# Every registered diagnostic code has a case, and every code a case expects is registered.
+add_test(NAME lang.registry
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_registry.py
+                 --def ${PROJECT_SOURCE_DIR}/lang/syntax/diagnostic_codes.def
+                 --cases ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(lang.registry PROPERTIES LABELS lang)
