@@ -4,6 +4,26 @@
 // Used by flattening for structural parameters (array sizes, component conditions, for ranges,
 // if-equation conditions) and by the REPL; the runtime compiles expressions instead. Limits are
 // enforced, with an error, not a crash: function call depth, loop iterations, array sizes.
+//
+// Semantics (Modelica 3.6 sections 3.4-3.7, 10.6, 12.4):
+// - Integer arithmetic is exact on int64; an overflow is an error (S221). `/` always gives a
+//   Real; `^` of two Integers gives an Integer for a non-negative exponent and a Real otherwise.
+//   `div` truncates towards zero, `mod(x, y) = x - floor(x / y) * y`, `rem(x, y) = x - div(x, y) * y`.
+//   Division by zero (Integer or Real, also in div/mod/rem) is an error (S222) at compile time.
+// - Real results that are not finite or out of a function's domain (sqrt(-1), log(0)) are errors.
+// - Arrays: elementwise operators need equal sizes; `*` is the matrix/vector product (10.6.4);
+//   scalar-array broadcasting for `*`, `/` (array by scalar), `.op` and `^` of square matrices
+//   by a non-negative Integer. Index out of bounds is an error naming the index and the size.
+// - Calls of user functions: `Call.args` are in the positional order of `Function::inputs`; a
+//   null entry, or a missing trailing entry, means "use the input's default" (the defaults are
+//   evaluated in declaration order, so a default may use earlier inputs). Builtin calls take
+//   their arguments in the positional order of builtin_params() (builtins.hpp); null = default.
+// - Reductions (`sum(e for i in r)`, `{e for i in r, j in s}`): iterator k is Iterator slot
+//   `Reduction.index + k`; the first iterator is the outermost loop; the array constructor form
+//   gives an array of shape [size(r), size(s), ...] (Modelica 10.4.1).
+// - der, pre, edge, change, sample, initial, terminal, time, delay, cardinality and variables
+//   without a known value are "not constant" (S220); `noEvent`, `smooth`, `homotopy` evaluate
+//   their (actual) argument.
 #pragma once
 
 #include "lang/flatten/flat_model.hpp"
@@ -33,6 +53,13 @@ public:
     virtual const std::vector<flat::EnumType>& enums() const = 0;
     /// Current simulation time, if any (compile time: none, so `time` is not constant).
     virtual std::optional<double> time() const { return std::nullopt; }
+    /// The value of an Iterator slot bound by the caller (e.g. the loop variable of a for-equation
+    /// being unrolled, if the flattener keeps it as an Iterator node instead of substituting it).
+    /// Slots bound by a Reduction inside `e` shadow this. Default: none.
+    virtual std::optional<Value> iterator(std::int32_t slot) const {
+        (void)slot;
+        return std::nullopt;
+    }
 };
 
 /// Evaluates `e`. On failure reports an error (codes S2xx: division by zero, index out of range,
@@ -40,7 +67,13 @@ public:
 std::optional<Value> evaluate(const flat::Expr& e, EvalContext& ctx, syntax::Diagnostics& diags,
                               const EvalLimits& limits = {});
 
-/// Calls flat function `index` with positional argument values; returns its outputs in order.
+/// Like evaluate, but silent: returns nullopt on any failure without reporting (for "is this
+/// known at compile time?" questions, e.g. trying to fold a size or a condition).
+std::optional<Value> try_evaluate(const flat::Expr& e, EvalContext& ctx,
+                                  const EvalLimits& limits = {});
+
+/// Calls flat function `index` with positional argument values (in `Function::inputs` order; fewer
+/// than the inputs means the rest take their defaults); returns its outputs in order.
 std::optional<std::vector<Value>> call_function(std::int32_t index, const std::vector<Value>& args,
                                                 EvalContext& ctx, syntax::Diagnostics& diags,
                                                 syntax::Span call_site,
