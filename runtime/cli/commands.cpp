@@ -1,0 +1,27 @@
+#include "runtime/cli/commands.hpp"
+
+namespace lbrm::cli {
+
+const std::vector<Command>& commands() {
+    static const std::vector<Command> all = {check_command(), flatten_command()};
+    return all;
+}
+
+const Command* find_command(const std::string& name) {
+    for (const Command& c : commands())
+        if (c.name == name) return &c;
+    return nullptr;
+}
+
+std::vector<OptionSpec> model_options() {
+    return {
+        {"class", 'c', "NAME", false,
+         "the class to use (default: the only non-package class of FILE, else the class named "
+         "like FILE)"},
+        {"lib", 'L', "DIR", true, "a library folder searched after the stdlib and LBRM_PATH"},
+        {"timings", 0, "", false, "print the wall time of each phase to stderr"},
+        {"help", 'h', "", false, "show this help"},
+    };
+}
+
+}  // namespace lbrm::cli

@@ -1,0 +1,50 @@
+#include "runtime/cli/model_session.hpp"
+
+#include "runtime/cli/exit_codes.hpp"
+
+#include <fmt/format.h>
+
+#include <ostream>
+
+namespace lbrm::cli {
+
+ModelSession::ModelSession(const ParsedOptions& options, CommandContext& ctx)
+    : ctx_(ctx), diags_(sources_), lib_(sources_, diags_) {
+    input_.file = options.positional.at(0);
+    input_.class_name = options.value("class");
+    input_.lib_dirs = options.values("lib");
+    input_.lbrm_path = ctx.lbrm_path;
+    timings_ = options.has("timings");
+    start_ = last_ = Clock::now();
+}
+
+void ModelSession::mark(std::string name) {
+    Clock::time_point now = Clock::now();
+    phase_seconds_.emplace_back(std::move(name),
+                                std::chrono::duration<double>(now - last_).count());
+    last_ = now;
+}
+
+std::optional<flat::FlatModel> ModelSession::flatten() {
+    std::optional<std::string> cls = load_model(lib_, diags_, input_);
+    mark("read+parse");
+    if (!cls || diags_.has_errors()) return std::nullopt;
+    class_name_ = *cls;
+    std::optional<flat::FlatModel> model = flatten::flatten_class(lib_, class_name_, diags_);
+    mark("flatten");
+    if (diags_.has_errors()) return std::nullopt;
+    return model;
+}
+
+int ModelSession::finish(bool ok) {
+    diags_.render(ctx_.err);
+    if (timings_) {
+        double total = std::chrono::duration<double>(Clock::now() - start_).count();
+        for (const auto& [name, seconds] : phase_seconds_)
+            ctx_.err << fmt::format("time {:<12} {:10.6f} s\n", name, seconds);
+        ctx_.err << fmt::format("time {:<12} {:10.6f} s\n", "total", total);
+    }
+    return ok && !diags_.has_errors() ? exit_ok : exit_model;
+}
+
+}  // namespace lbrm::cli

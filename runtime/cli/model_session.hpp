@@ -1,0 +1,49 @@
+// One run of a model command: the sources, diagnostics and library it owns, the phase timings,
+// and the steps every model command starts with (read and parse the file, choose the class,
+// flatten). check_command.cpp and flatten_command.cpp differ only in what they print.
+#pragma once
+
+#include "lang/flatten/flatten.hpp"
+#include "lang/library/library.hpp"
+#include "lang/syntax/diagnostics.hpp"
+#include "runtime/cli/commands.hpp"
+#include "runtime/cli/model_input.hpp"
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace lbrm::cli {
+
+class ModelSession {
+public:
+    ModelSession(const ParsedOptions& options, CommandContext& ctx);
+
+    /// Reads the file and flattens the chosen class; nullopt after an error (already rendered
+    /// by finish()).
+    std::optional<flat::FlatModel> flatten();
+    /// Prints the diagnostics and (with --timings) the phase times; returns the exit code for
+    /// `ok` (65 if any error was reported).
+    int finish(bool ok);
+
+    /// Records the time since the previous mark as phase `name`.
+    void mark(std::string name);
+
+    const std::string& class_name() const { return class_name_; }
+
+private:
+    using Clock = std::chrono::steady_clock;
+    CommandContext& ctx_;
+    ModelInput input_;
+    bool timings_ = false;
+    syntax::SourceManager sources_;
+    syntax::Diagnostics diags_;
+    library::Library lib_;
+    std::string class_name_;
+    Clock::time_point start_, last_;
+    std::vector<std::pair<std::string, double>> phase_seconds_;
+};
+
+}  // namespace lbrm::cli
