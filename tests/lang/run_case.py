@@ -9,7 +9,7 @@ Expectation syntax (each is a `//` line comment; see tests/lang/README.md for ex
         is exactly MESSAGE and whose code is CODE. The `[CODE]` part may be left out (then any code
         matches). Several expectations in a row all refer to the same next line.
   // expect error~: TEXT [CODE]
-        The same, but TEXT need only be a substring of the message.
+        The same, but TEXT need only be a substring of the message (empty TEXT: any message).
   // expect error@+N: ...   // expect error@-N: ...
         The line N lines below / above this comment line.
   // expect error@L: ...    // expect error@L:C: ...    // expect error@+N:C: ...
@@ -274,8 +274,8 @@ class Case:
             sign, num, c = lm.group(1), int(lm.group(2)), lm.group(3)
             line = (i + 1 + num) if sign == "+" else (i + 1 - num) if sign == "-" else num
             col = int(c) if c else None
-        if body == "":
-            self.errors.append(f"line {i + 1}: empty expected message")
+        if body == "" and m.group("sub") != "~":
+            self.errors.append(f"line {i + 1}: empty expected message (use `~:` for any)")
         self.diags.append(Expectation(m.group("sev"), m.group("sub") == "~", line, col,
                                       any_place, no_place, body, code, i + 1))
 

@@ -1,0 +1,3 @@
+model plain
+  Real x = 1;
+end plain;

@@ -1,0 +1,4 @@
+within MoLib;
+model Thing
+  Real t = 2;
+end Thing;

@@ -1,0 +1,2 @@
+package MoLib
+end MoLib;
