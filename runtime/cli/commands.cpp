@@ -16,8 +16,7 @@ const Command* find_command(const std::string& name) {
 std::vector<OptionSpec> model_options() {
     return {
         {"class", 'c', "NAME", false,
-         "the class to use (default: the only non-package class of FILE, else the class named "
-         "like FILE)"},
+         "the class (default: FILE's only model, or the one named like FILE)"},
         {"lib", 'L', "DIR", true, "a library folder searched after the stdlib and LBRM_PATH"},
         {"timings", 0, "", false, "print the wall time of each phase to stderr"},
         {"help", 'h', "", false, "show this help"},
