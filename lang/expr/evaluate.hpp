@@ -6,8 +6,8 @@
 // enforced, with an error, not a crash: function call depth, loop iterations, array sizes.
 //
 // Semantics (Modelica 3.6 sections 3.4-3.7, 10.6, 12.4):
-// - Integer arithmetic is exact on int64; an overflow is an error (S221). `/` always gives a
-//   Real; `^` of two Integers gives an Integer for a non-negative exponent and a Real otherwise.
+// - Integer arithmetic is exact on int64; an overflow is an error (S221). `/` and scalar `^` always
+//   give a Real (Modelica 3.4, 10.6.7); `A ^ k` of a square matrix keeps the element type.
 //   `div` truncates towards zero, `mod(x, y) = x - floor(x / y) * y`, `rem(x, y) = x - div(x, y) * y`.
 //   Division by zero (Integer or Real, also in div/mod/rem) is an error (S222) at compile time.
 // - Real results that are not finite or out of a function's domain (sqrt(-1), log(0)) are errors.
@@ -19,8 +19,9 @@
 //   evaluated in declaration order, so a default may use earlier inputs). Builtin calls take
 //   their arguments in the positional order of builtin_params() (builtins.hpp); null = default.
 // - Reductions (`sum(e for i in r)`, `{e for i in r, j in s}`): iterator k is Iterator slot
-//   `Reduction.index + k`; the first iterator is the outermost loop; the array constructor form
-//   gives an array of shape [size(r), size(s), ...] (Modelica 10.4.1).
+//   `Reduction.index + k`. As Modelica 10.4.2.1 defines several iterators by nesting
+//   (`{e for i in r, j in s}` = `{{e for i in r} for j in s}`), the last iterator is the
+//   outermost loop and the array form has shape [size(s), size(r)].
 // - der, pre, edge, change, sample, initial, terminal, time, delay, cardinality and variables
 //   without a known value are "not constant" (S220); `noEvent`, `smooth`, `homotopy` evaluate
 //   their (actual) argument.
@@ -53,6 +54,9 @@ public:
     virtual const std::vector<flat::EnumType>& enums() const = 0;
     /// Current simulation time, if any (compile time: none, so `time` is not constant).
     virtual std::optional<double> time() const { return std::nullopt; }
+    /// True while try_evaluate runs: variable() should then not report anything either.
+    bool quiet() const { return quiet_; }
+    void set_quiet(bool q) { quiet_ = q; }
     /// The value of an Iterator slot bound by the caller (e.g. the loop variable of a for-equation
     /// being unrolled, if the flattener keeps it as an Iterator node instead of substituting it).
     /// Slots bound by a Reduction inside `e` shadow this. Default: none.
@@ -60,6 +64,9 @@ public:
         (void)slot;
         return std::nullopt;
     }
+
+private:
+    bool quiet_ = false;
 };
 
 /// Evaluates `e`. On failure reports an error (codes S2xx: division by zero, index out of range,

@@ -5,7 +5,7 @@
 // of its dimensions; a size not known at compile time is -1 (e.g. a function input declared `[:]`,
 // or `zeros(n)` with a non-constant n). Rules implemented by type_of:
 // - Numeric operators take Real and Integer; Integer is promoted to Real where the other operand
-//   is Real. `/` always gives Real; `^` of Integers gives Integer. Boolean appears only in `and`,
+//   is Real. `/` and scalar `^` always give Real. Boolean appears only in `and`,
 //   `or`, `not`, relations, `==`/`<>` and if-conditions. String supports `+` (concatenation) and
 //   relations. Enumerations support relations with the same enumeration.
 // - Relations need scalar operands (an error for arrays).
