@@ -9,6 +9,7 @@
 
 #include <doctest/doctest.h>
 
+#include <cstdlib>
 #include <sstream>
 
 using namespace lbrm;
@@ -42,6 +43,13 @@ void collect(library::Library& lib, const ast::ClassDefPtr& cls, const std::stri
         for (const std::string& m : lib.folder_member_names(*cls))
             if (ast::ClassDefPtr member = lib.folder_member(*cls, m))
                 collect(lib, member, name + "." + m, out);
+}
+
+// The number after `key:` in the output of `lbrm check`, or -1.
+long count_of(const std::string& text, const std::string& key) {
+    std::size_t pos = text.find("  " + key + ":");
+    if (pos == std::string::npos) return -1;
+    return std::strtol(text.c_str() + pos + key.size() + 3, nullptr, 10);
 }
 
 }  // namespace
@@ -85,8 +93,8 @@ TEST_CASE("the main example checks with the counts worked out by hand") {
     // per axis: 42 unknowns (reference 1, gain 2, feedback 3, PI 3, torque 3, motor 7, sensor 3,
     // gear 6, elasticity 7, link 7); states: motor and link phi and w, PI x, elasticity phi_rel,
     // the sensor's flange.phi; parameters: 5 at the top, 13 in axis 1 and 14 in axis 2
-    CHECK(text.find("unknowns:                  84") != std::string::npos);
-    CHECK(text.find("equations:                 84") != std::string::npos);
-    CHECK(text.find("states:                    14") != std::string::npos);
-    CHECK(text.find("parameters:                32") != std::string::npos);
+    CHECK(count_of(text, "unknowns") == 84);
+    CHECK(count_of(text, "equations") == 84);
+    CHECK(count_of(text, "states") == 14);
+    CHECK(count_of(text, "parameters") == 32);
 }
