@@ -14,28 +14,28 @@ using flat::Expr;
 using flat::ExprKind;
 using flat::Op;
 
-std::string NameContext::function(std::int32_t index) const {
+std::string NameContext::function_name(std::int32_t index) const {
     return "f" + std::to_string(index);
 }
-std::string NameContext::local(std::int32_t slot) const { return "l" + std::to_string(slot); }
-std::string NameContext::iterator(std::int32_t slot) const { return "i" + std::to_string(slot); }
+std::string NameContext::local_name(std::int32_t slot) const { return "l" + std::to_string(slot); }
+std::string NameContext::iterator_name(std::int32_t slot) const { return "i" + std::to_string(slot); }
 
-std::string FlatNames::variable(std::int32_t index) const {
+std::string FlatNames::variable_name(std::int32_t index) const {
     if (index >= 0 && static_cast<std::size_t>(index) < model_.variables.size())
         return model_.variables[static_cast<std::size_t>(index)].name;
     return "v" + std::to_string(index);
 }
 
-std::string FlatNames::function(std::int32_t index) const {
+std::string FlatNames::function_name(std::int32_t index) const {
     if (index >= 0 && static_cast<std::size_t>(index) < model_.functions.size())
         return model_.functions[static_cast<std::size_t>(index)].name;
-    return NameContext::function(index);
+    return NameContext::function_name(index);
 }
 
-std::string FlatNames::local(std::int32_t slot) const {
+std::string FlatNames::local_name(std::int32_t slot) const {
     if (fn_ && slot >= 0 && static_cast<std::size_t>(slot) < fn_->locals.size())
         return fn_->locals[static_cast<std::size_t>(slot)].name;
-    return NameContext::local(slot);
+    return NameContext::local_name(slot);
 }
 
 const char* op_text(Op op) {
@@ -147,11 +147,11 @@ public:
     void print(std::string& out, const Expr& e) {
         switch (e.kind) {
         case ExprKind::Constant:
-            out += e.value ? to_string(*e.value, names_.enums()) : "?";
+            out += e.value ? to_string(*e.value, names_.enum_types()) : "?";
             return;
-        case ExprKind::Var: out += names_.variable(e.index); return;
-        case ExprKind::Local: out += names_.local(e.index); return;
-        case ExprKind::Iterator: out += names_.iterator(e.index); return;
+        case ExprKind::Var: out += names_.variable_name(e.index); return;
+        case ExprKind::Local: out += names_.local_name(e.index); return;
+        case ExprKind::Iterator: out += names_.iterator_name(e.index); return;
         case ExprKind::Time: out += "time"; return;
         case ExprKind::Colon: out += ':'; return;
         case ExprKind::Unary:
@@ -241,7 +241,7 @@ private:
 
     void call(std::string& out, const Expr& e) {
         if (e.builtin == flat::Builtin::None) {
-            out += names_.function(e.index);
+            out += names_.function_name(e.index);
         } else {
             out += builtin_name(e.builtin);
         }
@@ -276,7 +276,7 @@ private:
         print(out, arg(e, 0));
         for (std::size_t k = 1; k < e.args.size(); ++k) {
             out += k == 1 ? " for " : ", ";
-            out += names_.iterator(e.index + static_cast<std::int32_t>(k - 1));
+            out += names_.iterator_name(e.index + static_cast<std::int32_t>(k - 1));
             out += " in ";
             print(out, e.args[k]);
         }
@@ -293,7 +293,7 @@ std::string type_name(const flat::FunctionVar& v, const NameContext& names) {
     case ScalarType::Boolean: return "Boolean";
     case ScalarType::String: return "String";
     case ScalarType::Enumeration: {
-        const auto* enums = names.enums();
+        const auto* enums = names.enum_types();
         if (enums && v.enum_type >= 0 && static_cast<std::size_t>(v.enum_type) < enums->size())
             return (*enums)[static_cast<std::size_t>(v.enum_type)].name;
         return "enumeration";
@@ -338,7 +338,7 @@ void print_statements(std::ostream& out, const std::vector<flat::Statement>& bod
             out << "end if;\n";
             break;
         case flat::StatementKind::For:
-            out << "for " << names.local(s.iterator) << " in " << text(s.rhs) << " loop\n";
+            out << "for " << names.local_name(s.iterator) << " in " << text(s.rhs) << " loop\n";
             print_statements(out, s.body, names, indent + 2);
             pad(out, indent);
             out << "end for;\n";

@@ -28,15 +28,15 @@ class NameContext {
 public:
     virtual ~NameContext() = default;
     /// Flat variable `index`: `a.b[2]`.
-    virtual std::string variable(std::int32_t index) const = 0;
+    virtual std::string variable_name(std::int32_t index) const = 0;
     /// User function `index`: its qualified name. Default `f<index>`.
-    virtual std::string function(std::int32_t index) const;
+    virtual std::string function_name(std::int32_t index) const;
     /// Function-local slot. Default `l<slot>`.
-    virtual std::string local(std::int32_t slot) const;
+    virtual std::string local_name(std::int32_t slot) const;
     /// Iterator slot of a reduction or for-loop. Default `i<slot>` (`i`, `j`, ... would collide).
-    virtual std::string iterator(std::int32_t slot) const;
+    virtual std::string iterator_name(std::int32_t slot) const;
     /// Enumerations, for printing literals `E.a`; default none.
-    virtual const std::vector<flat::EnumType>* enums() const { return nullptr; }
+    virtual const std::vector<flat::EnumType>* enum_types() const { return nullptr; }
 };
 
 /// Names from a FlatModel (variables, functions, enums); locals named from `fn` when given.
@@ -44,10 +44,10 @@ class FlatNames : public NameContext {
 public:
     explicit FlatNames(const flat::FlatModel& model, const flat::Function* fn = nullptr)
         : model_(model), fn_(fn) {}
-    std::string variable(std::int32_t index) const override;
-    std::string function(std::int32_t index) const override;
-    std::string local(std::int32_t slot) const override;
-    const std::vector<flat::EnumType>* enums() const override { return &model_.enums; }
+    std::string variable_name(std::int32_t index) const override;
+    std::string function_name(std::int32_t index) const override;
+    std::string local_name(std::int32_t slot) const override;
+    const std::vector<flat::EnumType>* enum_types() const override { return &model_.enums; }
 
 private:
     const flat::FlatModel& model_;

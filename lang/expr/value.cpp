@@ -164,8 +164,12 @@ namespace {
 std::string real_text(double x) {
     if (std::isnan(x)) return "nan";
     if (std::isinf(x)) return x < 0 ? "-inf" : "inf";
-    char buf[64];
-    auto res = std::to_chars(buf, buf + sizeof buf, x);
+    // fixed notation for magnitudes in [1e-5, 1e16), scientific outside (both shortest digits)
+    char buf[400];
+    double mag = std::abs(x);
+    bool fixed = mag == 0 || (mag >= 1e-5 && mag < 1e16);
+    auto res = std::to_chars(buf, buf + sizeof buf, x,
+                             fixed ? std::chars_format::fixed : std::chars_format::scientific);
     std::string s(buf, res.ptr);
     auto e = s.find('e');
     if (e == std::string::npos) {

@@ -8,9 +8,9 @@
 // Text form (`to_string`), stable because golden tests print it:
 // - Integer: decimal, `-3`.
 // - Real: the shortest digits that read back to the same double (std::to_chars), in fixed
-//   notation when that is not longer than scientific, else scientific with the exponent written
-//   without `+` or leading zeros (`1e-5`, `2.5e20`); an integral fixed number gets `.0` (`2.0`),
-//   so a Real never prints like an Integer. Non-finite values print `inf`, `-inf`, `nan`.
+//   notation for magnitudes in [1e-5, 1e16) (`0.1`, `100000.0`), else scientific with the
+//   exponent written without `+` or leading zeros (`1e-6`, `2.5e20`); an integral fixed number
+//   gets `.0` (`2.0`), so a Real never prints like an Integer. Non-finite values print `inf`, `-inf`, `nan`.
 // - Boolean: `true`, `false`. String: double-quoted with `\"`, `\\`, `\n`, `\t`, `\r` escaped.
 // - Enumeration: `E.a` with the enumeration's qualified name (needs `enums`; without them
 //   `enumeration(3)` style is printed as a fallback).

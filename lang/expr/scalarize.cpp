@@ -1,0 +1,2 @@
+// placeholder, replaced below
+#include "lang/expr/scalarize.hpp"
