@@ -32,6 +32,8 @@ Expectation syntax (each is a `//` line comment; see tests/lang/README.md for ex
   // expect exit: N            the exit code (default 0, or 65 when errors are expected)
   // expect stdout~: TEXT      stdout (of the last command run) contains TEXT
   // expect stdout!~: TEXT     stdout does not contain TEXT
+  // expect stderr~: TEXT      stderr (diagnostics with excerpts and notes) contains TEXT
+  // expect stderr!~: TEXT     stderr does not contain TEXT
 
   Commands and inputs:
   // args: --class X --lib {dir}/_lib
@@ -69,7 +71,7 @@ TIMEOUT_SECONDS = 60
 EXPECT_DIAG = re.compile(
     r"^\s*//\s*expect (?P<sev>error|warning)(?P<sub>~)?(?:@(?P<loc>[^:\s]+(?::\d+)?))?:\s?"
     r"(?P<body>.*?)\s*$")
-EXPECT_OTHER = re.compile(r"^\s*//\s*expect (?P<key>flat|counts|exit|stdout~|stdout!~):\s?(?P<body>.*?)\s*$")
+EXPECT_OTHER = re.compile(r"^\s*//\s*expect (?P<key>flat|counts|exit|stdout~|stdout!~|stderr~|stderr!~):\s?(?P<body>.*?)\s*$")
 DIRECTIVE = re.compile(r"^\s*//\s*(?P<key>args|run|env|input|generate):\s?(?P<body>.*?)\s*$")
 ANY_EXPECT = re.compile(r"^\s*//\s*expect\b")
 CODE_SUFFIX = re.compile(r"^(?P<msg>.*?)\s*\[(?P<code>[A-Z][0-9]{3})\]$")
@@ -164,6 +166,8 @@ class Case:
         self.exit = None
         self.stdout_has = []
         self.stdout_lacks = []
+        self.stderr_has = []
+        self.stderr_lacks = []
         self.args = []
         self.run = None
         self.env = {}
@@ -225,6 +229,10 @@ class Case:
                     self.stdout_has.append(body)
                 elif key == "stdout!~":
                     self.stdout_lacks.append(body)
+                elif key == "stderr~":
+                    self.stderr_has.append(body)
+                elif key == "stderr!~":
+                    self.stderr_lacks.append(body)
                 i += 1
                 continue
             m = DIRECTIVE.match(line)
@@ -370,11 +378,11 @@ def evaluate(case, lbrm, update):
         if expected_exit is None:
             expected_exit = 65 if any(e.severity == "error" for e in case.diags) else 0
         check_warnings = any(e.severity == "warning" for e in case.diags)
-        last_stdout = ""
+        last_stdout = last_stderr = ""
         for kind, argv in commands:
             rc, out, err = run_lbrm(lbrm, argv, case.env)
             shown = "lbrm " + " ".join(shlex.quote(a) for a in argv)
-            last_stdout = out
+            last_stdout, last_stderr = out, err
             if rc is None:
                 return False, [f"{shown}: {err}"], None
             if rc < 0 or rc == 70 or rc >= 128:
@@ -425,6 +433,15 @@ def evaluate(case, lbrm, update):
             if s in last_stdout:
                 ok = False
                 report.append(f"stdout contains `{s}`")
+        for s in case.stderr_has:
+            if s not in last_stderr:
+                ok = False
+                report.append(f"stderr lacks `{s}`; stderr was:")
+                report += ["  | " + ln for ln in last_stderr.splitlines()[:30]]
+        for s in case.stderr_lacks:
+            if s in last_stderr:
+                ok = False
+                report.append(f"stderr contains `{s}`")
 
         new_text = None
         if update:
