@@ -9,6 +9,8 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
+
 #include <map>
 #include <sstream>
 #include <string>
