@@ -110,6 +110,7 @@ struct Modification {
     bool has_args = false;     ///< `()` written, even if empty
     ExprPtr binding;           ///< may be null
     bool binding_is_break = false;  ///< `= break` (Modelica 3.4 selective model extension)
+    bool binding_is_assign = false;  ///< written `:= binding` rather than `= binding`
     Span span;
 };
 
@@ -118,6 +119,7 @@ struct ModArg {
         Modify,       ///< [each] [final] a.b.c(mod) = e "desc"
         Redeclare,    ///< redeclare [each] [final] element
         Replaceable,  ///< [each] [final] replaceable element  (element-replaceable in a mod)
+        Break,        ///< `break name` or `break connect(a, b)` in an extends (inheritance-modification)
     };
     Kind kind = Kind::Modify;
     bool each = false;
@@ -126,6 +128,7 @@ struct ModArg {
     ModificationPtr mod;     ///< Modify: may be null (`a.b` alone is legal only in annotations)
     std::string description;
     ElementPtr element;      ///< Redeclare/Replaceable: a component clause or short class definition
+    std::vector<ExprPtr> break_connect;  ///< Break of a connection: the two references (else path)
     Span span;
 };
 
