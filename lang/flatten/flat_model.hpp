@@ -97,7 +97,10 @@ struct Expr {
 // compiled later by the runtime.
 
 // clang-format off
-enum class StatementKind { Assign, Call, If, For, While, Break, Return, Assert, Terminate };
+enum class StatementKind { Assign, Call, If, For, While, Break, Return, Assert, Terminate,
+                           When,    // model algorithms only: branches = when/elsewhen
+                           Reinit,  // inside When: reinit(lhs, rhs)
+};
 // clang-format on
 
 struct Statement;

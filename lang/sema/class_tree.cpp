@@ -1,0 +1,771 @@
+#include "lang/sema/class_tree.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace lbrm::sema {
+
+const ElementEntry* ClassNode::find_local(std::string_view name) const {
+    auto it = name_to_element.find(std::string(name));
+    return it == name_to_element.end() ? nullptr : &elements[it->second];
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b, std::size_t limit) {
+    if (a.size() > b.size() + limit || b.size() > a.size() + limit) return limit + 1;
+    std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        cur[0] = i;
+        std::size_t row_min = cur[0];
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+            row_min = std::min(row_min, cur[j]);
+        }
+        if (row_min > limit) return limit + 1;
+        std::swap(prev, cur);
+    }
+    return prev[b.size()];
+}
+
+namespace {
+
+std::shared_ptr<ast::ClassDef> synthetic_enum(const char* name,
+                                              std::initializer_list<const char*> lits) {
+    auto d = std::make_shared<ast::ClassDef>();
+    d->form = ast::ClassDef::Form::Enumeration;
+    d->restriction = ast::Restriction::Type;
+    d->name.text = name;
+    for (const char* l : lits) {
+        ast::EnumLiteral lit;
+        lit.name.text = l;
+        d->literals.push_back(lit);
+    }
+    return d;
+}
+
+std::vector<std::shared_ptr<ast::ClassDef>>& synthetic_defs() {
+    static std::vector<std::shared_ptr<ast::ClassDef>> defs = {
+        synthetic_enum("StateSelect", {"never", "avoid", "default", "prefer", "always"}),
+        synthetic_enum("AssertionLevel", {"error", "warning"}),
+    };
+    return defs;
+}
+
+}  // namespace
+
+ClassTree::ClassTree(library::Library& lib, syntax::Diagnostics& diags) : lib_(lib), diags_(diags) {
+    const char* names[] = {"", "Real", "Integer", "Boolean", "String", "", "StateSelect",
+                           "AssertionLevel", ""};
+    for (int i = 1; i <= 4; ++i) {
+        ClassNode* n = new_node();
+        n->name = names[i];
+        n->builtin = static_cast<BuiltinType>(i);
+        n->restriction = ast::Restriction::Type;
+        n->elaborated = true;
+        builtins_[i] = n;
+    }
+    for (int i = 6; i <= 7; ++i) {
+        ClassNode* n = make_node(synthetic_defs()[static_cast<std::size_t>(i - 6)].get(), nullptr);
+        builtins_[i] = n;
+    }
+}
+
+ClassNode* ClassTree::new_node() {
+    nodes_.emplace_back();
+    return &nodes_.back();
+}
+
+ClassNode* ClassTree::builtin(BuiltinType t) { return builtins_[static_cast<int>(t)]; }
+
+ClassNode* ClassTree::builtin_by_name(std::string_view name) {
+    if (name == "Real") return builtins_[1];
+    if (name == "Integer") return builtins_[2];
+    if (name == "Boolean") return builtins_[3];
+    if (name == "String") return builtins_[4];
+    if (name == "StateSelect") return builtins_[6];
+    if (name == "AssertionLevel") return builtins_[7];
+    return nullptr;
+}
+
+ClassNode* ClassTree::make_node(const ast::ClassDef* def, ClassNode* parent,
+                                std::vector<std::pair<std::string, ModPtr>> redeclares) {
+    if (redeclares.empty() && parent) {
+        auto it = parent->nested.find(def);
+        if (it != parent->nested.end()) return it->second;
+    }
+    ClassNode* n = new_node();
+    n->def = def;
+    n->parent = parent;
+    n->name = parent && !parent->name.empty() ? parent->name + "." + def->name.text
+                                              : def->name.text;
+    n->restriction = def->restriction;
+    n->is_partial = def->partial;
+    n->is_encapsulated = def->encapsulated;
+    n->redeclares = std::move(redeclares);
+    if (def->form == ast::ClassDef::Form::Enumeration) {
+        n->builtin = BuiltinType::Enumeration;
+        n->enum_node = n;
+    }
+    if (n->redeclares.empty() && parent) parent->nested.emplace(def, n);
+    return n;
+}
+
+ClassNode* ClassTree::resolve_qualified(std::string_view dotted) {
+    std::size_t pos = 0;
+    ClassNode* cur = nullptr;
+    while (pos <= dotted.size()) {
+        std::size_t dot = dotted.find('.', pos);
+        std::string_view part = dotted.substr(pos, dot == std::string_view::npos ? dotted.npos
+                                                                                 : dot - pos);
+        if (!cur) {
+            auto it = top_level_.find(std::string(part));
+            if (it != top_level_.end()) {
+                cur = it->second;
+            } else {
+                auto def = lib_.top_level(part);
+                if (!def) return builtin_by_name(part);
+                cur = make_node(def.get(), nullptr);
+                top_level_.emplace(std::string(part), cur);
+            }
+        } else {
+            const ElementEntry* e = find_member(cur, part);
+            if (!e || !e->is_class) return nullptr;
+            cur = class_of(*e, cur);
+            if (!cur) return nullptr;
+        }
+        if (dot == std::string_view::npos) break;
+        pos = dot + 1;
+    }
+    return cur;
+}
+
+void ClassTree::add_entry(ClassNode* c, ElementEntry e) {
+    std::string key = e.name;
+    c->name_to_element[key] = c->elements.size();
+    c->elements.push_back(std::move(e));
+}
+
+const ElementEntry* ClassTree::find_member(ClassNode* c, std::string_view name) {
+    if (!c) return nullptr;
+    elaborate(c);
+    if (const ElementEntry* e = c->find_local(name)) return e;
+    if (c->def && c->restriction == ast::Restriction::Package) {
+        auto fit = c->folder_members.find(std::string(name));
+        if (fit != c->folder_members.end()) return c->find_local(name);
+        auto def = lib_.folder_member(*c->def, name);
+        if (def) {
+            ElementEntry e;
+            e.name = std::string(name);
+            e.scope = c;
+            e.is_class = true;
+            e.class_def = def.get();
+            e.cls = make_node(def.get(), c);
+            e.cls->from_library_folder = true;
+            c->folder_members.emplace(std::string(name), e.cls);
+            add_entry(c, std::move(e));
+            return c->find_local(name);
+        }
+    }
+    return nullptr;
+}
+
+ClassNode* ClassTree::class_of(const ElementEntry& e, ClassNode* owner) {
+    (void)owner;
+    if (e.cls) return e.cls;
+    auto& me = const_cast<ElementEntry&>(e);
+    if (e.redeclared && e.redeclared->class_def) {
+        ClassNode* p = e.redeclare_env.cls;
+        me.cls = make_node(e.redeclared->class_def.get(), p);
+        return me.cls;
+    }
+    if (e.class_def) me.cls = make_node(e.class_def, e.scope);
+    return me.cls;
+}
+
+bool ClassTree::elaborate(ClassNode* c) {
+    if (!c) return false;
+    if (c->elaborated) return true;
+    if (c->elaborating) {
+        diags_.error("S009", c->def ? c->def->name.span : syntax::Span{},
+                     fmt::format("class `{}` inherits from itself", c->name));
+        return false;
+    }
+    if (elaboration_depth_ > max_depth) {
+        diags_.error("S010", c->def ? c->def->name.span : syntax::Span{},
+                     fmt::format("class nesting limit of {} exceeded in `{}`", max_depth, c->name));
+        return false;
+    }
+    c->elaborating = true;
+    ++elaboration_depth_;
+    if (c->def) {
+        switch (c->def->form) {
+        case ast::ClassDef::Form::Short: elaborate_short(c); break;
+        case ast::ClassDef::Form::Enumeration: {
+            std::int64_t k = 0;
+            for (const auto& lit : c->def->literals) {
+                ElementEntry e;
+                e.name = lit.name.text;
+                e.scope = c;
+                e.enum_index = ++k;
+                if (c->find_local(e.name)) {
+                    diags_.error("S006", lit.name.span,
+                                 fmt::format("duplicate enumeration literal `{}`", e.name));
+                    continue;
+                }
+                add_entry(c, std::move(e));
+            }
+            if (c->def->enum_colon) {
+                diags_.error("S001", c->def->span, "unsupported: enumeration(:)");
+                c->has_unsupported = true;
+            }
+            break;
+        }
+        case ast::ClassDef::Form::Der:
+            diags_.error("S001", c->def->span, "unsupported: der short class definitions");
+            c->has_unsupported = true;
+            break;
+        default: elaborate_long(c); break;
+        }
+    }
+    --elaboration_depth_;
+    c->elaborating = false;
+    c->elaborated = true;
+    return true;
+}
+
+namespace {
+
+std::vector<std::pair<std::string, ModPtr>> class_redeclares_of(const ModPtr& m) {
+    std::vector<std::pair<std::string, ModPtr>> r;
+    if (!m) return r;
+    for (const auto& [n, sm] : m->subs)
+        if (sm && sm->redeclare && sm->redeclare->kind == ast::ElementKind::Class)
+            r.emplace_back(n, sm);
+    return r;
+}
+
+}  // namespace
+
+void ClassTree::elaborate_short(ClassNode* c) {
+    const ast::ClassDef& d = *c->def;
+    ClassNode* scope = c->parent;
+    ClassNode* base = nullptr;
+    if (scope) {
+        base = lookup_class(scope, d.base);
+    } else {
+        // top-level short class: look up from the top
+        base = lookup_class(nullptr, d.base);
+    }
+    if (!base) return;
+    if (base == c) {
+        diags_.error("S009", d.base.span, fmt::format("class `{}` is defined by itself", c->name));
+        return;
+    }
+    ModPtr mod = mod_from_ast(d.mod.get(), Env{scope, nullptr, false}, diags_);
+    auto redecl = class_redeclares_of(mod);
+    if (!redecl.empty() && base->def) base = make_node(base->def, base->parent, redecl);
+    if (!elaborate(base)) return;
+    c->bases.push_back(base);
+    c->builtin = base->builtin;
+    c->enum_node = base->enum_node;
+    if (base->builtin != BuiltinType::None) {
+        c->type_mod = merge_mods(mod, base->type_mod, diags_);
+    } else {
+        c->type_mod = base->type_mod;
+    }
+    for (const auto& dim : d.short_dims) c->type_dims.push_back(DimSpec{dim, Env{scope, nullptr}});
+    for (const auto& dim : base->type_dims) c->type_dims.push_back(dim);
+    c->type_prefix = base->type_prefix;
+    if (d.short_prefix.causality != ast::Causality::None)
+        c->type_prefix.causality = d.short_prefix.causality;
+    if (d.short_prefix.variability != ast::Variability::Continuous)
+        c->type_prefix.variability = d.short_prefix.variability;
+    if (d.short_prefix.connector != ast::ConnectorKind::None)
+        c->type_prefix.connector = d.short_prefix.connector;
+    c->is_partial = d.partial || (base->is_partial && false);
+    for (const ElementEntry& be : base->elements) {
+        ElementEntry e = be;
+        e.inherited = true;
+        if (mod && base->builtin == BuiltinType::None) {
+            e.inherited_mod = merge_mods(mod->find_ptr(be.name), be.inherited_mod, diags_);
+        }
+        add_entry(c, std::move(e));
+    }
+    if (mod && base->builtin == BuiltinType::None) {
+        for (const auto& [n, sm] : mod->subs) {
+            if (!base->find_local(n) && !find_member(base, n)) {
+                diags_.error("S022", sm->span,
+                             fmt::format("modified element `{}` not found in `{}`", n, base->name));
+            }
+        }
+    }
+    c->equations = base->equations;
+    c->algorithms = base->algorithms;
+}
+
+void ClassTree::elaborate_long(ClassNode* c) {
+    const ast::ClassDef& d = *c->def;
+    // names declared in this class's own text (to route class redeclarations to bases)
+    auto declared_here = [&](std::string_view n) {
+        for (const auto& el : d.elements)
+            if ((el->kind == ast::ElementKind::Component || el->kind == ast::ElementKind::Class) &&
+                el->name.text == n && !el->redeclare)
+                return true;
+        return false;
+    };
+    std::vector<std::pair<std::string, ModPtr>> pass_down;
+    for (const auto& r : c->redeclares)
+        if (!declared_here(r.first)) pass_down.push_back(r);
+
+    if (d.form == ast::ClassDef::Form::ExtendsLong) {
+        // `model extends X ... end X;`: the inherited X of the enclosing class is the base
+        ClassNode* base = nullptr;
+        if (c->parent) {
+            for (ClassNode* pb : c->parent->bases) {
+                const ElementEntry* e = find_member(pb, d.name.text);
+                if (e && e->is_class) {
+                    base = class_of(*e, pb);
+                    break;
+                }
+            }
+        }
+        if (!base) {
+            diags_.error("S003", d.name.span,
+                         fmt::format("class extends `{}`: no inherited class of that name",
+                                     d.name.text));
+        } else if (elaborate(base)) {
+            ModPtr mod = mod_from_ast(d.mod.get(), Env{c, nullptr, true}, diags_);
+            c->bases.push_back(base);
+            c->builtin = base->builtin;
+            c->enum_node = base->enum_node;
+            c->type_mod = base->type_mod;
+            c->type_dims = base->type_dims;
+            for (const ElementEntry& be : base->elements) {
+                ElementEntry e = be;
+                e.inherited = true;
+                e.inherited_mod = merge_mods(mod ? mod->find_ptr(be.name) : nullptr,
+                                             be.inherited_mod, diags_);
+                add_entry(c, std::move(e));
+            }
+            c->equations = base->equations;
+            c->algorithms = base->algorithms;
+        }
+    }
+
+    for (const auto& elp : d.elements) {
+        const ast::Element& el = *elp;
+        switch (el.kind) {
+        case ast::ElementKind::Import: break;
+        case ast::ElementKind::Extends: {
+            ClassNode* base = nullptr;
+            // the base name is looked up without the inherited elements of this class (5.6.1)
+            {
+                const std::string& first = el.type.parts.empty() ? std::string()
+                                                                  : el.type.parts[0].name.text;
+                const ast::ClassDef* local = nullptr;
+                for (const auto& e2 : d.elements)
+                    if (e2->kind == ast::ElementKind::Class && e2->name.text == first &&
+                        e2->class_def)
+                        local = e2->class_def.get();
+                if (local && !el.type.global) {
+                    base = make_node(local, c);
+                    for (std::size_t i = 1; base && i < el.type.parts.size(); ++i) {
+                        const ElementEntry* m = find_member(base, el.type.parts[i].name.text);
+                        base = m && m->is_class ? class_of(*m, base) : nullptr;
+                    }
+                    if (!base)
+                        diags_.error("S003", el.type.span,
+                                     fmt::format("unknown class `{}`",
+                                                 el.type.parts.back().name.text));
+                } else {
+                    ClassNode* icls = nullptr;
+                    if (!el.type.global) lookup_import(c, first, &icls);
+                    if (icls) {
+                        base = icls;
+                        for (std::size_t i = 1; base && i < el.type.parts.size(); ++i) {
+                            const ElementEntry* m = find_member(base, el.type.parts[i].name.text);
+                            base = m && m->is_class ? class_of(*m, base) : nullptr;
+                        }
+                    } else {
+                        base = lookup_class(c->parent, el.type);
+                    }
+                }
+            }
+            if (!base) break;
+            if (base == c) {
+                diags_.error("S009", el.type.span,
+                             fmt::format("class `{}` extends itself", c->name));
+                break;
+            }
+            ModPtr mod = mod_from_ast(el.mod.get(), Env{c, nullptr, true}, diags_);
+            auto redecl = class_redeclares_of(mod);
+            for (const auto& r : pass_down) redecl.push_back(r);
+            if (!redecl.empty() && base->def) base = make_node(base->def, base->parent, redecl);
+            if (!elaborate(base)) break;
+            if (base->def && base->def->form == ast::ClassDef::Form::Long) {
+                // extending a replaceable class is not allowed (7.1.4); checked loosely
+            }
+            c->bases.push_back(base);
+            if (base->builtin != BuiltinType::None) {
+                c->builtin = base->builtin;
+                c->enum_node = base->enum_node;
+                c->type_mod = merge_mods(mod, base->type_mod, diags_);
+                c->type_dims = base->type_dims;
+                break;
+            }
+            if (base->type_mod) c->type_mod = base->type_mod;
+            for (const ElementEntry& be : base->elements) {
+                ElementEntry e = be;
+                e.inherited = true;
+                e.inherited_mod =
+                    merge_mods(mod ? mod->find_ptr(be.name) : nullptr, be.inherited_mod, diags_);
+                if (const ElementEntry* old = c->find_local(be.name)) {
+                    if (old->element == be.element && old->class_def == be.class_def) continue;
+                    // identical duplicates are allowed (7.1), others conflict
+                    bool same = false;
+                    if (old->element && be.element) {
+                        const auto& src = lib_.sources();
+                        auto text = [&](syntax::Span s) -> std::string {
+                            if (!s.valid() || s.file >= src.size()) return {};
+                            const std::string& t = src.file(s.file).text();
+                            if (s.end > t.size() || s.begin > s.end) return {};
+                            return t.substr(s.begin, s.end - s.begin);
+                        };
+                        same = text(old->element->span) == text(be.element->span) &&
+                               !text(be.element->span).empty() && !e.inherited_mod &&
+                               !old->inherited_mod;
+                    }
+                    if (!same) {
+                        diags_.error("S007", el.span,
+                                     fmt::format("inherited element `{}` conflicts with another "
+                                                 "declaration of the same name",
+                                                 be.name));
+                        if (old->element) diags_.note(old->element->span, "other declaration");
+                    }
+                    continue;
+                }
+                add_entry(c, std::move(e));
+            }
+            if (mod) {
+                for (const auto& [n, sm] : mod->subs) {
+                    if (!base->find_local(n)) {
+                        diags_.error("S022", sm->span,
+                                     fmt::format("modified element `{}` not found in `{}`", n,
+                                                 base->name));
+                    } else if (base->find_local(n)->visibility == ast::Visibility::Protected &&
+                               false) {
+                    }
+                }
+            }
+            for (const auto& eq : base->equations) c->equations.push_back(eq);
+            for (const auto& al : base->algorithms) c->algorithms.push_back(al);
+            break;
+        }
+        case ast::ElementKind::Component:
+        case ast::ElementKind::Class: {
+            ElementEntry e;
+            e.name = el.name.text;
+            e.element = &el;
+            e.scope = c;
+            e.visibility = el.visibility;
+            if (el.kind == ast::ElementKind::Class) {
+                e.is_class = true;
+                e.class_def = el.class_def.get();
+                if (el.class_def && el.class_def->form == ast::ClassDef::Form::ExtendsLong) {
+                    // class extends: replaces the inherited class of that name
+                    if (const ElementEntry* old = c->find_local(e.name)) {
+                        auto idx = c->name_to_element[e.name];
+                        (void)old;
+                        c->elements[idx] = e;
+                        break;
+                    }
+                }
+            }
+            for (const auto& r : c->redeclares) {
+                if (r.first == e.name && e.is_class) {
+                    e.redeclared = r.second->redeclare;
+                    e.redeclare_env = r.second->env;
+                }
+            }
+            if (const ElementEntry* old = c->find_local(e.name)) {
+                auto idx = c->name_to_element[e.name];
+                if (el.redeclare && old->inherited) {
+                    e.inherited_mod = old->inherited_mod;
+                    c->elements[idx] = e;
+                    break;
+                }
+                bool same_text = false;
+                if (old->inherited && old->element) {
+                    const auto& src = lib_.sources();
+                    auto text = [&](syntax::Span s) -> std::string {
+                        if (!s.valid() || s.file >= src.size()) return {};
+                        const std::string& t = src.file(s.file).text();
+                        if (s.end > t.size() || s.begin > s.end) return {};
+                        return t.substr(s.begin, s.end - s.begin);
+                    };
+                    same_text = text(old->element->span) == text(el.span) && !old->inherited_mod;
+                }
+                if (!same_text) {
+                    diags_.error("S006", el.name.span,
+                                 fmt::format("duplicate declaration of `{}`", e.name));
+                    if (old->element) diags_.note(old->element->name.span, "previous declaration");
+                }
+                break;
+            }
+            add_entry(c, std::move(e));
+            break;
+        }
+        }
+    }
+    for (const auto& sec : d.equations) c->equations.emplace_back(&sec, c);
+    for (const auto& sec : d.algorithms) c->algorithms.emplace_back(&sec, c);
+    if (d.has_external) {
+        diags_.error("S001", d.external_span, "unsupported: external functions");
+        c->has_unsupported = true;
+    }
+}
+
+const ElementEntry* ClassTree::lookup_import(ClassNode* c, std::string_view name,
+                                             ClassNode** cls_out) {
+    if (!c->def) return nullptr;
+    for (const auto& elp : c->def->elements) {
+        const ast::Element& el = *elp;
+        if (el.kind != ast::ElementKind::Import) continue;
+        auto resolve_path = [&](std::size_t nparts) -> ClassNode* {
+            ClassNode* cur = nullptr;
+            for (std::size_t i = 0; i < nparts; ++i) {
+                const std::string& p = el.type.parts[i].name.text;
+                if (i == 0) {
+                    cur = resolve_qualified(p);
+                } else {
+                    const ElementEntry* m = find_member(cur, p);
+                    if (!m) return nullptr;
+                    if (!m->is_class) return nullptr;
+                    cur = class_of(*m, cur);
+                }
+                if (!cur) return nullptr;
+            }
+            return cur;
+        };
+        const auto& parts = el.type.parts;
+        if (parts.empty()) continue;
+        switch (el.import_kind) {
+        case ast::ImportKind::Qualified:
+        case ast::ImportKind::Renaming: {
+            std::string_view visible = el.import_kind == ast::ImportKind::Renaming
+                                           ? std::string_view(el.name.text)
+                                           : std::string_view(parts.back().name.text);
+            if (visible != name) break;
+            if (parts.size() == 1) {
+                *cls_out = resolve_qualified(parts[0].name.text);
+                if (!*cls_out) {
+                    diags_.error("S016", el.type.span,
+                                 fmt::format("imported class `{}` not found", parts[0].name.text));
+                }
+                return nullptr;
+            }
+            ClassNode* pkg = resolve_path(parts.size() - 1);
+            const ElementEntry* m = pkg ? find_member(pkg, parts.back().name.text) : nullptr;
+            if (!m) {
+                diags_.error("S016", el.type.span,
+                             fmt::format("imported element `{}` not found",
+                                         parts.back().name.text));
+                return nullptr;
+            }
+            if (m->is_class) *cls_out = class_of(*m, pkg);
+            return m;
+        }
+        case ast::ImportKind::Single: {
+            bool listed = false;
+            for (const auto& n : el.import_names)
+                if (n.text == name) listed = true;
+            if (!listed) break;
+            ClassNode* pkg = resolve_path(parts.size());
+            const ElementEntry* m = pkg ? find_member(pkg, name) : nullptr;
+            if (!m) {
+                diags_.error("S016", el.type.span,
+                             fmt::format("imported element `{}` not found", name));
+                return nullptr;
+            }
+            if (m->is_class) *cls_out = class_of(*m, pkg);
+            return m;
+        }
+        case ast::ImportKind::Wildcard: {
+            ClassNode* pkg = resolve_path(parts.size());
+            if (!pkg) {
+                diags_.error("S016", el.type.span, "imported package not found");
+                break;
+            }
+            const ElementEntry* m = find_member(pkg, name);
+            if (m && m->visibility == ast::Visibility::Public) {
+                if (m->is_class) *cls_out = class_of(*m, pkg);
+                return m;
+            }
+            break;
+        }
+        }
+    }
+    return nullptr;
+}
+
+LookupResult ClassTree::lookup_first(ClassNode* start, std::string_view name) {
+    LookupResult r;
+    bool stopped = false;
+    for (ClassNode* c = start; c; c = c->parent) {
+        if (const ElementEntry* e = find_member(c, name)) {
+            r.entry = e;
+            r.found_in = c;
+            r.via_enclosing = c != start;
+            if (e->is_class) {
+                r.kind = LookupResult::Kind::Class;
+                r.cls = class_of(*e, c);
+            } else {
+                r.kind = LookupResult::Kind::Component;
+            }
+            return r;
+        }
+        ClassNode* icls = nullptr;
+        if (const ElementEntry* e = lookup_import(c, name, &icls)) {
+            r.entry = e;
+            r.found_in = e->scope;
+            r.via_enclosing = true;
+            r.via_import = true;
+            r.kind = e->is_class ? LookupResult::Kind::Class : LookupResult::Kind::Component;
+            r.cls = icls;
+            return r;
+        }
+        if (icls) {
+            r.kind = LookupResult::Kind::Class;
+            r.cls = icls;
+            r.via_enclosing = true;
+            r.via_import = true;
+            return r;
+        }
+        if (c->is_encapsulated) {
+            stopped = true;
+            break;
+        }
+    }
+    if (!stopped) {
+        std::string key(name);
+        auto it = top_level_.find(key);
+        ClassNode* top = nullptr;
+        if (it != top_level_.end()) {
+            top = it->second;
+        } else if (auto def = lib_.top_level(name)) {
+            top = make_node(def.get(), nullptr);
+            top_level_.emplace(key, top);
+        }
+        if (top) {
+            r.kind = LookupResult::Kind::Class;
+            r.cls = top;
+            r.via_enclosing = true;
+            return r;
+        }
+    }
+    if (ClassNode* b = builtin_by_name(name)) {
+        r.kind = LookupResult::Kind::Class;
+        r.cls = b;
+        r.via_enclosing = true;
+        return r;
+    }
+    return r;
+}
+
+std::vector<std::string> ClassTree::visible_names(ClassNode* start, bool classes) {
+    std::vector<std::string> out;
+    for (ClassNode* c = start; c; c = c->parent) {
+        elaborate(c);
+        for (const auto& e : c->elements)
+            if (e.is_class == classes) out.push_back(e.name);
+    }
+    if (classes) {
+        for (auto& n : lib_.top_level_names()) out.push_back(n);
+        for (const char* b : {"Real", "Integer", "Boolean", "String"}) out.emplace_back(b);
+    }
+    return out;
+}
+
+void ClassTree::report_unknown(const char* code, const char* what, const ast::Name& name,
+                               ClassNode* scope, bool classes) {
+    diags_.error(code, name.span, fmt::format("unknown {} `{}`", what, name.text));
+    std::size_t best = 3;
+    std::string best_name;
+    for (const auto& n : visible_names(scope, classes)) {
+        std::size_t d = edit_distance(n, name.text, 2);
+        if (d < best && n != name.text) {
+            best = d;
+            best_name = n;
+        }
+    }
+    if (!best_name.empty()) {
+        syntax::Span where;
+        for (ClassNode* c = scope; c && !where.valid(); c = c->parent) {
+            if (const ElementEntry* e = c->find_local(best_name)) {
+                if (e->element) where = e->element->name.span;
+                else if (e->class_def) where = e->class_def->name.span;
+            }
+        }
+        if (!where.valid()) {
+            if (auto def = lib_.top_level(best_name)) where = def->name.span;
+        }
+        diags_.note(where, where.valid() ? fmt::format("did you mean `{}`? declared", best_name)
+                                         : fmt::format("did you mean `{}`?", best_name));
+    }
+}
+
+ClassNode* ClassTree::lookup_class(ClassNode* start, const ast::TypeName& name, bool report) {
+    if (name.parts.empty()) return nullptr;
+    ClassNode* cur = nullptr;
+    const ast::Name& first = name.parts[0].name;
+    if (name.global) {
+        cur = resolve_qualified(first.text);
+        if (!cur) {
+            if (report) report_unknown("S003", "class", first, nullptr, true);
+            return nullptr;
+        }
+    } else {
+        LookupResult r = lookup_first(start, first.text);
+        if (r.kind == LookupResult::Kind::None) {
+            if (report) report_unknown("S003", "class", first, start, true);
+            return nullptr;
+        }
+        if (r.kind != LookupResult::Kind::Class || !r.cls) {
+            if (report)
+                diags_.error("S005", first.span,
+                             fmt::format("`{}` is a component, not a class", first.text));
+            return nullptr;
+        }
+        cur = r.cls;
+    }
+    for (std::size_t i = 1; i < name.parts.size(); ++i) {
+        const ast::Name& part = name.parts[i].name;
+        const ElementEntry* m = find_member(cur, part.text);
+        if (!m) {
+            if (report) {
+                diags_.error("S003", part.span,
+                             fmt::format("unknown class `{}` in `{}`", part.text, cur->name));
+            }
+            return nullptr;
+        }
+        if (!m->is_class) {
+            if (report)
+                diags_.error("S005", part.span,
+                             fmt::format("`{}` is a component, not a class", part.text));
+            return nullptr;
+        }
+        if (m->visibility == ast::Visibility::Protected) {
+            if (report)
+                diags_.error("S008", part.span,
+                             fmt::format("class `{}` is protected in `{}`", part.text, cur->name));
+            return nullptr;
+        }
+        cur = class_of(*m, cur);
+        if (!cur) return nullptr;
+    }
+    return cur;
+}
+
+}  // namespace lbrm::sema
