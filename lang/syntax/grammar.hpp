@@ -335,10 +335,10 @@ struct then_expression : seq<kw_then> {};
 struct if_branch : seq<expression> {};
 struct else_expression : seq<kw_else> {};
 struct if_expression
-    : seq<kw_if, must<if_condition>, must<then_expression>, must<if_branch>,
-          star<kw_elseif, must<if_condition>, must<then_expression>, must<if_branch>>,
-          must<else_expression>, must<if_branch>> {};
-struct expression : sor<nest<if_expression>, simple_expression> {};
+    : seq<kw_if, nest<must<if_condition>, must<then_expression>, must<if_branch>,
+                      star<kw_elseif, must<if_condition>, must<then_expression>, must<if_branch>>,
+                      must<else_expression>, must<if_branch>>> {};
+struct expression : sor<if_expression, simple_expression> {};
 
 // -------------------------------------------------------------------------------------------
 // A.2.5 Modification
@@ -435,18 +435,18 @@ struct end_while : seq<kw_end, kw_while> {};
 ///               { elseif expression then { some-equation ";" } }
 ///               [ else { some-equation ";" } ] end if
 struct if_equation
-    : seq<kw_if, must<condition>, must<then_keyword>, equation_list,
-          star<kw_elseif, must<condition>, must<then_keyword>, equation_list>,
-          opt<else_branch, equation_list>, must<end_if>> {};
+    : seq<kw_if, nest<must<condition>, must<then_keyword>, equation_list,
+                      star<kw_elseif, must<condition>, must<then_keyword>, equation_list>,
+                      opt<else_branch, equation_list>, must<end_if>>> {};
 /// for-equation : for for-indices loop { some-equation ";" } end for
 struct for_equation
-    : seq<kw_for, must<for_indices>, must<loop_keyword>, equation_list, must<end_for>> {};
+    : seq<kw_for, nest<must<for_indices>, must<loop_keyword>, equation_list, must<end_for>>> {};
 /// when-equation : when expression then { some-equation ";" }
 ///                 { elsewhen expression then { some-equation ";" } } end when
 struct when_equation
-    : seq<kw_when, must<condition>, must<then_keyword>, equation_list,
-          star<kw_elsewhen, must<condition>, must<then_keyword>, equation_list>,
-          must<end_when>> {};
+    : seq<kw_when, nest<must<condition>, must<then_keyword>, equation_list,
+                        star<kw_elsewhen, must<condition>, must<then_keyword>, equation_list>,
+                        must<end_when>>> {};
 /// connect-equation : connect "(" component-reference "," component-reference ")"
 struct connect_lparen : seq<lparen> {};
 struct connect_comma : seq<comma> {};
@@ -462,23 +462,22 @@ struct simple_equation : seq<simple_expression, opt<equals, must<equation_rhs>>>
 ///                 | connect-equation | when-equation
 ///                 | component-reference function-call-args ) description
 struct some_equation
-    : seq<sor<nest<if_equation>, nest<for_equation>, connect_equation, nest<when_equation>,
-              simple_equation>,
+    : seq<sor<if_equation, for_equation, connect_equation, when_equation, simple_equation>,
           description> {};
 
 /// if-statement, for-statement, while-statement, when-statement: as the equations
 struct if_statement
-    : seq<kw_if, must<condition>, must<then_keyword>, statement_list,
-          star<kw_elseif, must<condition>, must<then_keyword>, statement_list>,
-          opt<else_branch, statement_list>, must<end_if>> {};
+    : seq<kw_if, nest<must<condition>, must<then_keyword>, statement_list,
+                      star<kw_elseif, must<condition>, must<then_keyword>, statement_list>,
+                      opt<else_branch, statement_list>, must<end_if>>> {};
 struct for_statement
-    : seq<kw_for, must<for_indices>, must<loop_keyword>, statement_list, must<end_for>> {};
+    : seq<kw_for, nest<must<for_indices>, must<loop_keyword>, statement_list, must<end_for>>> {};
 struct while_statement
-    : seq<kw_while, must<condition>, must<loop_keyword>, statement_list, must<end_while>> {};
+    : seq<kw_while, nest<must<condition>, must<loop_keyword>, statement_list, must<end_while>>> {};
 struct when_statement
-    : seq<kw_when, must<condition>, must<then_keyword>, statement_list,
-          star<kw_elsewhen, must<condition>, must<then_keyword>, statement_list>,
-          must<end_when>> {};
+    : seq<kw_when, nest<must<condition>, must<then_keyword>, statement_list,
+                        star<kw_elsewhen, must<condition>, must<then_keyword>, statement_list>,
+                        must<end_when>>> {};
 struct assignment_rhs : seq<expression> {};
 struct assign_or_call : sor<seq<assign, must<assignment_rhs>>, function_call_args> {};
 struct assignment_statement : seq<component_reference, must<assign_or_call>> {};
@@ -495,9 +494,8 @@ struct return_statement : seq<kw_return> {};
 ///             | break | return | if-statement | for-statement | while-statement
 ///             | when-statement ) description
 struct statement
-    : seq<sor<break_statement, return_statement, nest<if_statement>, nest<for_statement>,
-              nest<while_statement>, nest<when_statement>, tuple_assignment_statement,
-              assignment_statement>,
+    : seq<sor<break_statement, return_statement, if_statement, for_statement, while_statement,
+              when_statement, tuple_assignment_statement, assignment_statement>,
           description> {};
 
 /// equation-section : [ initial ] equation { some-equation ";" }

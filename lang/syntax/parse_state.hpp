@@ -160,6 +160,11 @@ struct ParseState {
     std::uint32_t ws_begin = 0;
     std::uint32_t ws_end = 0;
 
+    // error bookkeeping (see report)
+    bool reported_any = false;
+    std::uint32_t last_error_at = 0;
+    bool nesting_exceeded = false;
+
     Span span(std::uint32_t b, std::uint32_t e) const { return Span{file, b, e}; }
     /// The end of the last token before offset `at` (skipping the whitespace run that ends there).
     std::uint32_t token_end(std::uint32_t at) const { return at == ws_end ? ws_begin : at; }

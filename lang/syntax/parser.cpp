@@ -16,6 +16,12 @@ namespace lbrm::syntax {
 namespace detail {
 
 void ParseState::report(const SyntaxError& e) {
+    // A second error at the position of the previous one is a consequence of it (e.g. a missing
+    // `end` at the end of the file, then the `;` after it): one report is enough.
+    if (reported_any && e.span.begin == last_error_at) return;
+    if (e.code == "P013") nesting_exceeded = true;
+    reported_any = true;
+    last_error_at = e.span.begin;
     Diagnostic& d = diags.error(e.code, e.span, e.message);
     for (const DiagnosticNote& n : e.notes) d.notes.push_back(n);
 }
@@ -202,14 +208,16 @@ std::uint32_t skip_to_sync(ParseState& st, std::uint32_t at, Sync sync) {
     const auto n = static_cast<std::uint32_t>(t.size());
     std::uint32_t i = skip_ws_quietly(st, at);
     const std::uint32_t start = i;
-    int brackets = 0;
+    int brackets = 0;       // ( and { (a `;` inside them is an error: it ends the item anyway)
+    int squares = 0;        // [ (a `;` inside is a matrix row separator)
+    std::uint32_t fallback = n;  // the first `;` outside ( and {, if the [ never close
     int blocks = 0;         // if/for/when/while blocks opened inside the skipped text
     bool item_start = true;  // at the start of an equation or statement
     while (i < n) {
         const char c = t[i];
         const bool first = i == start;
         bool next_item_start = false;
-        if (brackets == 0 && blocks == 0 && !first) {
+        if (brackets == 0 && squares == 0 && blocks == 0 && !first) {
             auto stop_word = [&](std::string_view w) { return word_at(t, i, w); };
             bool stop = stop_word("equation") || stop_word("algorithm") || stop_word("public") ||
                         stop_word("protected") || stop_word("external");
@@ -226,13 +234,20 @@ std::uint32_t skip_to_sync(ParseState& st, std::uint32_t at, Sync sync) {
         }
         if (c == ';') {
             ++i;
-            if (brackets == 0 && blocks == 0) return i;
+            if (squares == 0 && blocks == 0) return i;
+            if (fallback == n) fallback = i;
             next_item_start = true;
-        } else if (c == '(' || c == '[' || c == '{') {
+        } else if (c == '(' || c == '{') {
             ++brackets;
             ++i;
-        } else if (c == ')' || c == ']' || c == '}') {
+        } else if (c == ')' || c == '}') {
             brackets = std::max(0, brackets - 1);
+            ++i;
+        } else if (c == '[') {
+            ++squares;
+            ++i;
+        } else if (c == ']') {
+            squares = std::max(0, squares - 1);
             ++i;
         } else if (c == '"') {
             std::uint32_t j = i + 1;
@@ -267,7 +282,7 @@ std::uint32_t skip_to_sync(ParseState& st, std::uint32_t at, Sync sync) {
         item_start = next_item_start;
         i = skip_ws_quietly(st, i);
     }
-    return n;
+    return fallback;
 }
 
 }  // namespace
@@ -293,8 +308,10 @@ bool recover<S, R>::match(ParseInput& in, ParseState& st) {
         } else {
             to = skip_to_sync(st, offset_of(start, st), S);
         }
-        in.iterator() = st.text.data() + to;
-        st.ws_begin = st.ws_end = to;
+        const std::uint32_t next = skip_ws_quietly(st, to);
+        in.iterator() = st.text.data() + next;
+        st.ws_begin = to;
+        st.ws_end = next;
         return true;
     }
 }
@@ -321,6 +338,8 @@ bool class_end::match(ParseInput& in, ParseState& st) {
     const std::string& t = st.text;
     const std::uint32_t at = offset_of(in.current(), st);
     auto missing = [&] {
+        // after a nesting error the rest of the file was skipped: the missing ends are its echo
+        if (st.nesting_exceeded && at >= t.size()) return;
         SyntaxError e{"P002", st.span(at, at + (at < t.size() ? 1 : 0)),
                       fmt::format("missing `end {};` for class `{}`, found {}", open.name,
                                   open.name, detail::describe_token(st, at)),

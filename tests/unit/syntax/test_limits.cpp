@@ -1,0 +1,76 @@
+// Limits (ParseLimits) at their boundaries, and input that is not text.
+#include "parse_helpers.hpp"
+
+#include "lang/syntax/input_check.hpp"
+
+#include <doctest/doctest.h>
+
+#include <chrono>
+#include <iostream>
+
+using lbrm::syntax::ParseLimits;
+using lbrm::syntax::test::parse;
+using lbrm::syntax::test::parse_expr;
+
+namespace {
+
+std::string parens(std::size_t depth) {
+    return std::string(depth, '(') + "x" + std::string(depth, ')');
+}
+
+/// The codes of the diagnostics, space separated.
+std::string codes_of(const lbrm::syntax::test::Parsed& p) {
+    std::string s;
+    for (const std::string& c : p.codes()) s += (s.empty() ? "" : " ") + c;
+    return s;
+}
+
+}  // namespace
+
+TEST_CASE("nesting depth: exactly the limit is accepted, one more is an error") {
+    ParseLimits limits;
+    limits.max_nesting = 50;
+    auto at = parse_expr(parens(50), limits);
+    CHECK(at->diags->error_count() == 0);
+    CHECK(at->expr);
+    auto over = parse_expr(parens(51), limits);
+    CHECK(over->expr == nullptr);
+    CHECK(codes_of(*over) == "P013");
+    CHECK(over->rendered().find("max_nesting") != std::string::npos);
+    // in a file, the class itself is one level
+    auto in_class = parse("model M Real y = " + parens(49) + "; end M;", limits);
+    CHECK(in_class->diags->error_count() == 0);
+    auto over_class = parse("model M Real y = " + parens(50) + "; Real z = ; end M;", limits);
+    CHECK(codes_of(*over_class) == "P013 P001");
+}
+
+TEST_CASE("nesting 100,000 deep is one error, not a stack overflow") {
+    for (const char* open : {"(", "[", "{", "if c then "}) {
+        std::string text = "model M Real y = ";
+        for (int i = 0; i < 100000; ++i) text += open;
+        text += "; end M;";
+        auto p = parse(text);
+        INFO(open);
+        CHECK(codes_of(*p) == "P013");
+    }
+    std::string classes;
+    for (int i = 0; i < 100000; ++i) classes += "model M" + std::to_string(i) + " ";
+    auto p = parse(classes);
+    REQUIRE(p->diags->error_count() >= 1);
+    CHECK(p->codes().front() == "P013");
+    auto e = parse_expr(std::string(100000, '('));
+    CHECK(codes_of(*e) == "P013");
+}
+
+TEST_CASE("the default nesting limit is reachable without exhausting the stack") {
+    ParseLimits limits;
+    std::string deep = "model M Real y = " + parens(limits.max_nesting - 1) + "; end M;";
+    auto d = parse(deep, limits);
+    INFO(d->rendered());
+    CHECK(d->diags->error_count() == 0);
+    std::string ifs = "model M Real y = ";
+    for (std::size_t i = 0; i + 1 < limits.max_nesting; ++i) ifs += "if c then ";
+    ifs += "1";
+    for (std::size_t i = 0; i + 1 < limits.max_nesting; ++i) ifs += " else 2";
+    CHECK(parse(ifs + "; end M;", limits)->diags->error_count() == 0);
+}
