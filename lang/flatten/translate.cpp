@@ -380,6 +380,42 @@ flat::ExprPtr Flattener::translate_ref(const ast::Expr& e, TranslateCtx& ctx) {
                                                 node->path()));
                         return nullptr;
                     }
+                    if (node->kind == InstKind::Scalar && ctx.mode == Mode::Flat &&
+                        node->first_var >= 0 && !subs.empty() &&
+                        subs.size() == node->dims.size()) {
+                        // x[i, j] with constant subscripts: the variable directly (no array
+                        // of all elements built, so loops over big arrays stay linear)
+                        std::int64_t lin = 0;
+                        bool direct = true;
+                        for (std::size_t d = 0; d < subs.size() && direct; ++d) {
+                            if (subs[d]->kind == ast::ExprKind::Colon) {
+                                direct = false;
+                                break;
+                            }
+                            ctx.end_values.push_back(node->dims[d]);
+                            auto s = translate(*subs[d], ctx);
+                            ctx.end_values.pop_back();
+                            if (!s) return nullptr;
+                            auto v = expr::try_evaluate(*s, eval_ctx);
+                            if (!v || !v->is_scalar() ||
+                                !(v->type == flat::ScalarType::Integer ||
+                                  v->type == flat::ScalarType::Enumeration)) {
+                                direct = false;
+                                break;
+                            }
+                            std::int64_t i = v->as_integer();
+                            if (i < 1 || i > node->dims[d]) {
+                                diags.error("S031", e.span,
+                                            fmt::format("subscript {} of `{}` out of bounds 1..{}",
+                                                        i, node->path(), node->dims[d]));
+                                return nullptr;
+                            }
+                            lin = lin * node->dims[d] + (i - 1);
+                        }
+                        if (direct)
+                            return expr::var(node->first_var + static_cast<std::int32_t>(lin),
+                                             e.span);
+                    }
                     auto base = instance_expr(node, ctx, e.span);
                     return apply_subscripts(base, node, subs, ctx, e.span);
                 }

@@ -369,8 +369,17 @@ void ClassTree::elaborate_long(ClassNode* c) {
                     if (e2->kind == ast::ElementKind::Class && e2->name.text == first &&
                         e2->class_def)
                         local = e2->class_def.get();
-                if (local && !el.type.global) {
-                    base = make_node(local, c);
+                ClassNode* local_node = nullptr;
+                if (!local && !el.type.global && c->restriction == ast::Restriction::Package) {
+                    auto fit = c->folder_members.find(first);
+                    if (fit != c->folder_members.end()) {
+                        local_node = fit->second;
+                    } else if (auto fdef = lib_.folder_member(d, first)) {
+                        local = fdef.get();
+                    }
+                }
+                if ((local || local_node) && !el.type.global) {
+                    base = local_node ? local_node : make_node(local, c);
                     for (std::size_t i = 1; base && i < el.type.parts.size(); ++i) {
                         const ElementEntry* m = find_member(base, el.type.parts[i].name.text);
                         base = m && m->is_class ? class_of(*m, base) : nullptr;
