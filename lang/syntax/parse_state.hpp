@@ -170,10 +170,11 @@ struct ParseState {
     std::uint32_t token_end(std::uint32_t at) const { return at == ws_end ? ws_begin : at; }
 
     template <typename T> void push(T&& v) { values.emplace_back(std::forward<T>(v)); }
+    /// Cuts the value stack back to `mark` (called on every rule failure: the check is inline).
     void truncate(std::size_t mark) {
-        if (values.size() > mark)
-            values.erase(values.begin() + static_cast<std::ptrdiff_t>(mark), values.end());
+        if (values.size() > mark) truncate_slow(mark);
     }
+    void truncate_slow(std::size_t mark);
 
     /// Records an error (respecting the Diagnostics cap).
     void report(const SyntaxError& e);

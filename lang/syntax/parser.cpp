@@ -26,6 +26,10 @@ void ParseState::report(const SyntaxError& e) {
     for (const DiagnosticNote& n : e.notes) d.notes.push_back(n);
 }
 
+void ParseState::truncate_slow(std::size_t mark) {
+    values.erase(values.begin() + static_cast<std::ptrdiff_t>(mark), values.end());
+}
+
 [[noreturn]] void fail(std::string code, Span span, std::string message) {
     throw SyntaxError{std::move(code), span, std::move(message), {}};
 }
