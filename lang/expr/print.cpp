@@ -106,6 +106,16 @@ bool is_negative_constant(const Expr& e) {
     return false;
 }
 
+// True when the printed text starts with a bare unary minus: `-a`, `-2`, `-a * b` (the left
+// factor of `*` and `/` keeps its minus bare, see print.hpp).
+bool starts_with_minus(const Expr& e) {
+    if (e.kind == ExprKind::Unary) return e.op == Op::Neg;
+    if (is_negative_constant(e)) return true;
+    if (e.kind == ExprKind::Binary && binary_level(e.op) == kMul && !e.args.empty() && e.args[0])
+        return starts_with_minus(*e.args[0]);
+    return false;
+}
+
 class Printer {
 public:
     explicit Printer(const NameContext& names) : names_(names) {}
@@ -114,7 +124,10 @@ public:
         switch (e.kind) {
         case ExprKind::Constant: return is_negative_constant(e) ? kAdd : kPrimary;
         case ExprKind::Unary: return e.op == Op::Not ? kNot : kAdd;
-        case ExprKind::Binary: return binary_level(e.op);
+        case ExprKind::Binary:
+            // `-a * b` reads as a negation: it needs the parentheses a unary minus needs
+            return binary_level(e.op) == kMul && starts_with_minus(e) ? kAdd
+                                                                       : binary_level(e.op);
         case ExprKind::If: return kIf;
         case ExprKind::Range: return kRange;
         default: return kPrimary;
@@ -213,9 +226,7 @@ private:
         int left_min = l, right_min = l + 1;
         if (l == kPow || l == kRelation) left_min = l + 1;
         // `-k * x`: a negation as the left factor is printed bare (same value either way)
-        bool bare_neg = l == kMul && a &&
-                        ((a->kind == ExprKind::Unary && a->op == Op::Neg) ||
-                         is_negative_constant(*a));
+        bool bare_neg = l == kMul && a && starts_with_minus(*a);
         if (bare_neg) {
             print(out, *a);
         } else {
