@@ -333,6 +333,59 @@ void Flattener::fill_variable(std::int32_t first) {
     }
 }
 
+// Parameters whose bindings depend on each other in a cycle are an error even when no
+// structural use evaluates them (a parameter's binding must be solvable by evaluation in order).
+// Iterative DFS over the Var references of the bindings: linear, no deep recursion.
+void Flattener::check_parameter_cycles() {
+    const std::size_t n = model.variables.size();
+    std::vector<std::vector<std::int32_t>> deps(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto& v = model.variables[i];
+        if (!v.binding) continue;
+        std::vector<const flat::Expr*> stack{v.binding.get()};
+        while (!stack.empty()) {
+            const flat::Expr* e = stack.back();
+            stack.pop_back();
+            if (!e) continue;
+            if (e->kind == flat::ExprKind::Var) deps[i].push_back(e->index);
+            for (const auto& a : e->args) stack.push_back(a.get());
+        }
+    }
+    std::vector<char> color(n, 0);  // 0 new, 1 on stack, 2 done
+    std::vector<std::pair<std::size_t, std::size_t>> st;
+    for (std::size_t root = 0; root < n; ++root) {
+        if (color[root]) continue;
+        st.emplace_back(root, 0);
+        color[root] = 1;
+        while (!st.empty()) {
+            auto& [v, k] = st.back();
+            if (k < deps[v].size()) {
+                auto w = static_cast<std::size_t>(deps[v][k++]);
+                if (w >= n) continue;
+                if (color[w] == 1) {
+                    std::string cycle;
+                    bool in = false;
+                    for (const auto& fr : st) {
+                        if (fr.first == w) in = true;
+                        if (in) cycle += "`" + model.variables[fr.first].name + "` -> ";
+                    }
+                    cycle += "`" + model.variables[w].name + "`";
+                    diags.error("S013", model.variables[w].span,
+                                fmt::format("cyclic parameter binding: {}", cycle));
+                    return;
+                }
+                if (color[w] == 0) {
+                    color[w] = 1;
+                    st.emplace_back(w, 0);
+                }
+            } else {
+                color[v] = 2;
+                st.pop_back();
+            }
+        }
+    }
+}
+
 void Flattener::check_balance() {
     std::int64_t unknowns = 0, equations = 0;
     std::vector<char> has_eq(model.variables.size(), 0);
@@ -439,6 +492,9 @@ std::optional<flat::FlatModel> Flattener::run(std::string_view class_name) {
         fill_variable(static_cast<std::int32_t>(i));
         i += static_cast<std::size_t>(std::max<std::int64_t>(1, node->scalar_count()));
     }
+    if (diags.error_count() != errors_before) return std::nullopt;
+    check_parameter_cycles();
+    if (diags.error_count() != errors_before) return std::nullopt;
     flatten_equations(root.get());
     if (diags.error_count() != errors_before) return std::nullopt;
     build_connections();

@@ -102,6 +102,7 @@ public:
     std::optional<expr::Value> package_constant(const ElementEntry* entry, syntax::Span use);
     bool is_connector_class(const ClassNode* c) const;
     bool check_attribute_mods(Instance* node);
+    bool check_prefixes(Instance* node, const ast::Element* el);
     bool class_ok_for_instance(ClassNode* cls, syntax::Span where);
     void resolve_outer(Instance* node);
 
@@ -140,6 +141,8 @@ public:
     void create_variables(Instance* node);
     void fill_variable(std::int32_t index);
     void check_balance();
+    void check_parameter_cycles();
+    void check_block_connectors(Instance* node);
     std::string origin_of(const Instance* node) const;
 
     library::Library& lib;

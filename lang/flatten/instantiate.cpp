@@ -154,6 +154,39 @@ void Flattener::instantiate_children(Instance* node) {
         if (size_limit_hit) return;
         expand(ch.get());
     }
+    if (c->restriction == ast::Restriction::Block) check_block_connectors(node);
+}
+
+// 4.7: the public connectors of a block hold only inputs and outputs (no flows, no plain
+// variables), so a block is causal.
+void Flattener::check_block_connectors(Instance* node) {
+    for (const auto& ch : node->children) {
+        if (!ch->enabled || ch->visibility == ast::Visibility::Protected) continue;
+        if (!ch->cls || !is_connector_class(ch->cls) || ch->cls->builtin != BuiltinType::None)
+            continue;
+        std::vector<const Instance*> stack{ch.get()};
+        while (!stack.empty()) {
+            const Instance* x = stack.back();
+            stack.pop_back();
+            if (x->kind == InstKind::Scalar) {
+                bool causal = false;
+                for (const Instance* p = x; p && p != node; p = p->parent)
+                    if (p->prefix.causality != ast::Causality::None) causal = true;
+                if (x->prefix.variability == ast::Variability::Parameter ||
+                    x->prefix.variability == ast::Variability::Constant)
+                    causal = true;
+                if (!causal || x->prefix.connector == ast::ConnectorKind::Flow) {
+                    diags.error("S036", ch->element ? ch->element->span : syntax::Span{},
+                                fmt::format("connector `{}` of block `{}` has `{}` without "
+                                            "`input` or `output`",
+                                            ch->name, node->cls->name, x->path()));
+                    return;
+                }
+                continue;
+            }
+            for (const auto& g : x->children) stack.push_back(g.get());
+        }
+    }
 }
 
 void Flattener::resolve_outer(Instance* node) {
@@ -229,6 +262,102 @@ bool is_subtype(sema::ClassTree& tree, ClassNode* derived, ClassNode* base) {
 }
 
 }  // namespace
+
+bool Flattener::check_prefixes(Instance* node, const ast::Element* el) {
+    ClassNode* cls = node->cls;
+    const ast::TypePrefix& p = el->prefix;
+    auto kind_name = [&]() { return restriction_name(cls->restriction); };
+    bool is_model_like = cls->builtin == BuiltinType::None &&
+                         (cls->restriction == ast::Restriction::Model ||
+                          cls->restriction == ast::Restriction::Block);
+    if (is_model_like) {
+        const char* bad = nullptr;
+        if (p.variability == ast::Variability::Parameter) bad = "parameter";
+        else if (p.variability == ast::Variability::Constant) bad = "constant";
+        else if (p.variability == ast::Variability::Discrete) bad = "discrete";
+        else if (p.causality == ast::Causality::Input) bad = "input";
+        else if (p.causality == ast::Causality::Output) bad = "output";
+        else if (p.connector == ast::ConnectorKind::Flow) bad = "flow";
+        if (bad) {
+            diags.error("S035", el->span,
+                        fmt::format("prefix `{}` is not allowed on `{}` of {} `{}`", bad,
+                                    node->name, kind_name(), cls->name));
+            return false;
+        }
+    }
+    if (p.connector == ast::ConnectorKind::Flow) {
+        if (cls->builtin != BuiltinType::None && cls->builtin != BuiltinType::Real) {
+            diags.error("S035", el->span,
+                        fmt::format("flow variable `{}` must be of a Real type, not `{}`",
+                                    node->name, cls->name));
+            return false;
+        }
+        if (cls->builtin == BuiltinType::None) {
+            tree.elaborate(cls);
+            for (const auto& e : cls->elements) {
+                if (e.element && !e.is_class &&
+                    e.element->prefix.connector == ast::ConnectorKind::Flow) {
+                    diags.error("S035", el->span,
+                                fmt::format("`flow` on `{}` whose class `{}` already has flow "
+                                            "element `{}`",
+                                            node->name, cls->name, e.name));
+                    return false;
+                }
+            }
+        }
+    }
+    if (p.causality != ast::Causality::None && cls->builtin == BuiltinType::None) {
+        tree.elaborate(cls);
+        for (const auto& e : cls->elements) {
+            if (e.element && !e.is_class &&
+                e.element->prefix.causality != ast::Causality::None) {
+                diags.error("S035", el->span,
+                            fmt::format("`{}` on `{}` conflicts with the causality of its element "
+                                        "`{}`",
+                                        p.causality == ast::Causality::Input ? "input" : "output",
+                                        node->name, e.name));
+                return false;
+            }
+        }
+    }
+    for (const char* reserved : {"Real", "Integer", "Boolean", "String"}) {
+        if (node->name == reserved) {
+            diags.error("S006", el->name.span,
+                        fmt::format("`{}` is a reserved name of a builtin type", reserved));
+            return false;
+        }
+    }
+    // elements of records and connectors (4.7)
+    Instance* parent = node->parent;
+    if (parent && parent->kind == InstKind::Array) parent = parent->parent;
+    if (parent && parent->cls && node->entry && node->entry->element) {
+        const ast::Element* own = node->entry->element;
+        ast::Restriction pr = parent->cls->restriction;
+        if (pr == ast::Restriction::Record) {
+            const char* bad = nullptr;
+            if (own->prefix.causality == ast::Causality::Input) bad = "input";
+            else if (own->prefix.causality == ast::Causality::Output) bad = "output";
+            else if (own->inner) bad = "inner";
+            else if (own->outer) bad = "outer";
+            else if (own->prefix.connector == ast::ConnectorKind::Flow) bad = "flow";
+            else if (node->entry->visibility == ast::Visibility::Protected) bad = "protected";
+            if (bad) {
+                diags.error("S035", own->span,
+                            fmt::format("record `{}` cannot have {} element `{}`",
+                                        parent->cls->name, bad, node->name));
+                return false;
+            }
+        }
+        if (pr == ast::Restriction::Connector && (own->inner || own->outer)) {
+            diags.error("S035", own->span,
+                        fmt::format("connector `{}` cannot have {} element `{}`",
+                                    parent->cls->name, own->inner ? "inner" : "outer",
+                                    node->name));
+            return false;
+        }
+    }
+    return true;
+}
 
 bool Flattener::expand(Instance* node) {
     using State = Instance::State;
@@ -356,6 +485,7 @@ bool Flattener::expand(Instance* node) {
         node->prefix.connector = cls->type_prefix.connector;
     node->cls = cls;
     if (is_connector_class(cls)) node->in_connector = true;
+    if (!check_prefixes(node, el)) return fail();
 
     // dimensions: component dims, then those of the type name and of the class
     std::vector<sema::DimSpec> dimspecs;

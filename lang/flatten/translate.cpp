@@ -371,6 +371,14 @@ flat::ExprPtr Flattener::translate_ref(const ast::Expr& e, TranslateCtx& ctx) {
                 [&](Instance* node, std::size_t k) -> flat::ExprPtr {
                 if (node->is_outer && node->outer_target) node = node->outer_target;
                 if (!expand(node)) return nullptr;
+                if (node->element && node->element->condition) {
+                    // 4.4.5: only modifications and connections may use it
+                    diags.error("S034", e.span,
+                                fmt::format("conditional component `{}` can only be used in "
+                                            "connect equations",
+                                            node->path()));
+                    return nullptr;
+                }
                 const auto& subs = ref.parts[k].subscripts;
                 if (k + 1 == ref.parts.size()) {
                     if (node->kind == InstKind::Array) {

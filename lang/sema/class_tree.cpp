@@ -237,6 +237,49 @@ bool ClassTree::elaborate(ClassNode* c) {
 
 namespace {
 
+// Which kinds of class may be a base of which (Modelica 3.6 table 7.1, essentials).
+bool base_kind_allowed(const ClassNode* derived, const ClassNode* base) {
+    using R = ast::Restriction;
+    R d = derived->restriction;
+    if (base->builtin != BuiltinType::None)
+        return d == R::Type || d == R::Connector || d == R::Class;
+    R b = base->restriction;
+    if (d == R::Class || b == R::Class) return true;
+    switch (d) {
+    case R::Package: return b == R::Package;
+    case R::Function: return b == R::Function;
+    case R::OperatorFunction: return b == R::Function || b == R::OperatorFunction;
+    case R::Type: return b == R::Type;
+    case R::Record: return b == R::Record;
+    case R::OperatorRecord: return b == R::OperatorRecord;
+    case R::Connector: return b == R::Connector || b == R::Record || b == R::Type;
+    case R::ExpandableConnector: return b == R::ExpandableConnector;
+    case R::Block: return b == R::Block || b == R::Record;
+    case R::Model: return b == R::Model || b == R::Block || b == R::Record;
+    case R::Operator: return b == R::Operator;
+    default: return true;
+    }
+}
+
+const char* kind_text(ast::Restriction r) {
+    using R = ast::Restriction;
+    switch (r) {
+    case R::Class: return "class";
+    case R::Model: return "model";
+    case R::Record: return "record";
+    case R::OperatorRecord: return "operator record";
+    case R::Block: return "block";
+    case R::Connector: return "connector";
+    case R::ExpandableConnector: return "expandable connector";
+    case R::Type: return "type";
+    case R::Package: return "package";
+    case R::Function: return "function";
+    case R::OperatorFunction: return "operator function";
+    case R::Operator: return "operator";
+    }
+    return "class";
+}
+
 std::vector<std::pair<std::string, ModPtr>> class_redeclares_of(const ModPtr& m) {
     std::vector<std::pair<std::string, ModPtr>> r;
     if (!m) return r;
@@ -267,6 +310,14 @@ void ClassTree::elaborate_short(ClassNode* c) {
     auto redecl = class_redeclares_of(mod);
     if (!redecl.empty() && base->def) base = make_node(base->def, base->parent, redecl);
     if (!elaborate(base)) return;
+    if (!base_kind_allowed(c, base)) {
+        diags_.error("S015", d.base.span,
+                     fmt::format("a {} cannot be defined as {} `{}`", kind_text(c->restriction),
+                                 base->builtin != BuiltinType::None ? "builtin type"
+                                                                    : kind_text(base->restriction),
+                                 base->name));
+        return;
+    }
     c->bases.push_back(base);
     c->builtin = base->builtin;
     c->enum_node = base->enum_node;
@@ -413,8 +464,24 @@ void ClassTree::elaborate_long(ClassNode* c) {
             for (const auto& r : pass_down) redecl.push_back(r);
             if (!redecl.empty() && base->def) base = make_node(base->def, base->parent, redecl);
             if (!elaborate(base)) break;
-            if (base->def && base->def->form == ast::ClassDef::Form::Long) {
-                // extending a replaceable class is not allowed (7.1.4); checked loosely
+            if (!base_kind_allowed(c, base)) {
+                diags_.error("S015", el.type.span,
+                             fmt::format("a {} cannot extend {} `{}`", kind_text(c->restriction),
+                                         base->builtin != BuiltinType::None
+                                             ? "builtin type"
+                                             : kind_text(base->restriction),
+                                         base->name));
+                break;
+            }
+            if (base->builtin == BuiltinType::None &&
+                (base->type_prefix.causality != ast::Causality::None ||
+                 base->type_prefix.variability != ast::Variability::Continuous) &&
+                !base->elements.empty()) {
+                diags_.error("S015", el.type.span,
+                             fmt::format("cannot extend `{}`: a class with type prefixes and "
+                                         "components",
+                                         base->name));
+                break;
             }
             c->bases.push_back(base);
             if (base->builtin != BuiltinType::None) {
