@@ -5,8 +5,8 @@ expectations written in the file's own comments.
 Expectation syntax (each is a `//` line comment; see tests/lang/README.md for examples):
 
   // expect error: MESSAGE [CODE]
-        The next line that is not itself an `// expect ...` comment must get an error whose message
-        is exactly MESSAGE and whose code is CODE. The `[CODE]` part may be left out (then any code
+        The next line that is not itself an `// expect ...`/`// allow:` comment must get an error whose
+        message is exactly MESSAGE and whose code is CODE. The `[CODE]` part may be left out (then any code
         matches). Several expectations in a row all refer to the same next line.
   // expect error~: TEXT [CODE]
         The same, but TEXT need only be a substring of the message (empty TEXT: any message).
@@ -42,6 +42,8 @@ Expectation syntax (each is a `//` line comment; see tests/lang/README.md for ex
         Instead of check/flatten, run `lbrm ARGS` (shell words); `{file}` is the file lbrm should
         read, `{dir}` the case's folder. Used by command-line cases.
   // env: NAME=VALUE           environment for lbrm (`{dir}` is substituted)
+  // allow: other-errors       errors beyond the expected ones do not fail the case (follow-on
+                               errors of a truncated or huge input); the expected ones must appear
   // input: PATH               lbrm reads PATH (relative to the case) instead of the case itself;
                                locations then refer to PATH (raw byte inputs such as `.bin` files)
   // generate: PYTHON-EXPR     lbrm reads a temporary `<case>.lbr` file holding the bytes (or str)
@@ -72,8 +74,9 @@ EXPECT_DIAG = re.compile(
     r"^\s*//\s*expect (?P<sev>error|warning)(?P<sub>~)?(?:@(?P<loc>[^:\s]+(?::\d+)?))?:\s?"
     r"(?P<body>.*?)\s*$")
 EXPECT_OTHER = re.compile(r"^\s*//\s*expect (?P<key>flat|counts|exit|stdout~|stdout!~|stderr~|stderr!~):\s?(?P<body>.*?)\s*$")
-DIRECTIVE = re.compile(r"^\s*//\s*(?P<key>args|run|env|input|generate):\s?(?P<body>.*?)\s*$")
+DIRECTIVE = re.compile(r"^\s*//\s*(?P<key>args|run|env|input|generate|allow):\s?(?P<body>.*?)\s*$")
 ANY_EXPECT = re.compile(r"^\s*//\s*expect\b")
+EXPECT_OR_ALLOW = re.compile(r"^\s*//\s*(?:expect\b|allow:)")
 CODE_SUFFIX = re.compile(r"^(?P<msg>.*?)\s*\[(?P<code>[A-Z][0-9]{3})\]$")
 
 # lbrm diagnostics: `file:line:col: error: message [CODE]` or `error: message [CODE]`.
@@ -173,6 +176,7 @@ class Case:
         self.env = {}
         self.input = None
         self.generate = None
+        self.allow_other_errors = False
         self.errors = []            # problems with the case file itself
         self._parse()
 
@@ -249,6 +253,10 @@ class Case:
                     self.input = os.path.join(self.dir, body)
                 elif key == "generate":
                     self.generate = body
+                elif key == "allow":
+                    if body != "other-errors":
+                        self.errors.append(f"line {i + 1}: unknown `allow: {body}`")
+                    self.allow_other_errors = True
                 i += 1
                 continue
             if ANY_EXPECT.match(line):
@@ -267,7 +275,7 @@ class Case:
         if loc is None:
             # the next line that is not an expectation comment
             j = i + 1
-            while j < len(self.lines) and ANY_EXPECT.match(self.lines[j]):
+            while j < len(self.lines) and EXPECT_OR_ALLOW.match(self.lines[j]):
                 j += 1
             line = j + 1
         elif loc == "*":
@@ -405,9 +413,11 @@ def evaluate(case, lbrm, update):
                 else:
                     unmatched.remove(hit)
             for d in unmatched:
+                if case.allow_other_errors:
+                    continue
                 ok = False
                 report.append(f"{shown}: unexpected diagnostic: {d['text']}")
-            if report and (unmatched or rc != expected_exit):
+            if report and ((unmatched and not case.allow_other_errors) or rc != expected_exit):
                 report += ["  | " + ln for ln in (err.splitlines()[:40])]
             if kind == "flatten":
                 flat_actual = normalize_output(out)
