@@ -18,6 +18,7 @@ Exit status: 0 if every run succeeded (timing goals are reported, not enforced),
 import argparse
 import os
 import re
+import resource
 import subprocess
 import sys
 import tempfile
@@ -81,10 +82,14 @@ def find_lbrm():
 
 
 def run_once(lbrm, path):
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     proc = subprocess.run([lbrm, "check", path, "--class", "Chain", "--timings"],
                           capture_output=True, text=True, timeout=600)
     wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    peak_mib = after.ru_maxrss / 1024  # peak of any child so far (KiB on Linux)
     phases = {}
     for line in proc.stderr.splitlines():
         m = TIME_LINE.match(line)
@@ -95,7 +100,7 @@ def run_once(lbrm, path):
         m = COUNT_LINE.match(line)
         if m:
             counts[m.group(1).strip()] = int(m.group(2))
-    return proc, wall, phases, counts
+    return proc, wall, phases, counts, cpu, peak_mib
 
 
 def main():
@@ -113,6 +118,8 @@ def main():
     print(f"lbrm: {args.lbrm}")
     print("peer: none (no Modelica tool such as OpenModelica or Dymola is packaged in Debian 12);")
     print("      the figure is the scaling ratio of lbrm itself")
+    print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} "
+          "(times are wall times; a loaded machine inflates them, the cpu column less so)")
     ok = True
     results = {}
     with tempfile.TemporaryDirectory(prefix="lbrm_bench_") as tmp:
@@ -122,25 +129,25 @@ def main():
                 f.write(MODEL.format(n=n))
             best = None
             for _ in range(repeat):
-                proc, wall, phases, counts = run_once(args.lbrm, path)
+                proc, wall, phases, counts, cpu, peak = run_once(args.lbrm, path)
                 if proc.returncode != 0:
                     print(f"N = {n}: lbrm check failed with exit code {proc.returncode}")
                     print(proc.stderr[-4000:])
                     ok = False
                     break
                 if best is None or wall < best[0]:
-                    best = (wall, phases, counts)
+                    best = (wall, phases, counts, cpu, peak)
             if best is None:
                 continue
-            wall, phases, counts = best
+            wall, phases, counts, cpu, peak = best
             want = 7 * n + 2
             if counts.get("unknowns") != want or counts.get("equations") != want:
                 print(f"N = {n}: counts {counts}, expected unknowns = equations = {want}")
                 ok = False
             results[n] = (wall, phases)
             shown = "  ".join(f"{k} {v:.3f} s" for k, v in phases.items())
-            print(f"N = {n:>7} instances: {shown}  (process wall {wall:.3f} s; "
-                  f"{counts.get('unknowns')} unknowns)")
+            print(f"N = {n:>7} instances: {shown}  (process: wall {wall:.3f} s, cpu {cpu:.3f} s, "
+                  f"peak {peak:.0f} MiB; {counts.get('unknowns')} unknowns)")
 
     if len(results) >= 2 and not args.smoke:
         small, large = min(results), max(results)
