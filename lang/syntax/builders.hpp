@@ -89,6 +89,8 @@ struct builder<grammar::flag<K, R>> {
     /* A.2.6 equations and statements */                                                      \
     X(equation_list, build_equation_list)                                                      \
     X(statement_list, build_statement_list)                                                    \
+    X(section_equation_list, build_equation_list)                                              \
+    X(section_statement_list, build_statement_list)                                            \
     X(if_equation, build_if_equation)                                                          \
     X(for_equation, build_for_equation)                                                        \
     X(when_equation, build_when_equation)                                                      \

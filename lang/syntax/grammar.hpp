@@ -116,6 +116,18 @@ struct open_class {
     static bool match(ParseInput& in, ParseState& st);
 };
 
+/// Succeeds without consuming where class_end closed a class that lacked its `end` (so the `;`
+/// that would follow it is not reported as missing too).
+struct implicit_class_end {
+    using rule_t = implicit_class_end;
+    using subs_t = pg::empty_list;
+    template <pg::apply_mode, pg::rewind_mode, template <typename...> class,
+              template <typename...> class, typename ParseInput>
+    static bool match(ParseInput& in, ParseState& st) {
+        return st.implicit_end_at == offset_of(in.current(), st);
+    }
+};
+
 /// `end IDENT` closing the innermost open class; reports a missing or mismatched end [P002,
 /// P003] and recovers by itself (it never fails).
 struct class_end {
@@ -409,17 +421,24 @@ struct some_equation;
 struct statement;
 struct semi_after_equation : seq<semi> {};
 struct semi_after_statement : seq<semi> {};
-/// where a list of equations or statements ends (checked before each item)
+/// where the equations or statements of a section end (checked before each item); a stray
+/// `end if` or `else` is not an end but an error in the section
+struct block_keyword : sor<kw_if, kw_for, kw_when, kw_while> {};
 struct section_end
-    : sor<kw_end, kw_else, kw_elseif, kw_elsewhen, kw_equation, kw_algorithm, kw_public,
-          kw_protected, seq<kw_initial, sor<kw_equation, kw_algorithm>>, kw_external,
-          kw_annotation, eof> {};
-struct equation_item : seq<some_equation, must<semi_after_equation>> {};
-struct statement_item : seq<statement, must<semi_after_statement>> {};
+    : sor<seq<kw_end, not_at<block_keyword>>, kw_equation, kw_algorithm, kw_public, kw_protected,
+          seq<kw_initial, sor<kw_equation, kw_algorithm>>, kw_external, kw_annotation, eof> {};
+/// where the equations or statements of an if, for, when or while block end
+struct block_end : sor<kw_end, kw_else, kw_elseif, kw_elsewhen, section_end> {};
+struct equation_item : seq<not_at<kw_end>, some_equation, must<semi_after_equation>> {};
+struct statement_item : seq<not_at<kw_end>, statement, must<semi_after_statement>> {};
 /// { some-equation ";" }
-struct equation_list : star<not_at<section_end>, recover<Sync::Equation, must<equation_item>>> {};
+struct equation_list : star<not_at<block_end>, recover<Sync::Equation, must<equation_item>>> {};
+struct section_equation_list
+    : star<not_at<section_end>, recover<Sync::Equation, must<equation_item>>> {};
 /// { statement ";" }
 struct statement_list
+    : star<not_at<block_end>, recover<Sync::Equation, must<statement_item>>> {};
+struct section_statement_list
     : star<not_at<section_end>, recover<Sync::Equation, must<statement_item>>> {};
 
 struct then_keyword : seq<kw_then> {};
@@ -500,10 +519,10 @@ struct statement
 
 /// equation-section : [ initial ] equation { some-equation ";" }
 struct equation_section
-    : seq<opt<flag<Kw::Initial, kw_initial>>, kw_equation, equation_list> {};
+    : seq<opt<flag<Kw::Initial, kw_initial>>, kw_equation, section_equation_list> {};
 /// algorithm-section : [ initial ] algorithm { statement ";" }
 struct algorithm_section
-    : seq<opt<flag<Kw::Initial, kw_initial>>, kw_algorithm, statement_list> {};
+    : seq<opt<flag<Kw::Initial, kw_initial>>, kw_algorithm, section_statement_list> {};
 
 // -------------------------------------------------------------------------------------------
 // A.2.3 and A.2.4 Component clauses and extends
@@ -573,7 +592,7 @@ struct import_clause : seq<kw_import, must<import_body>, description> {};
 
 struct class_definition;
 struct element;
-struct semi_after_element : seq<semi> {};
+struct semi_after_element : sor<semi, implicit_class_end> {};
 struct semi_after_annotation : seq<semi> {};
 struct semi_after_external : seq<semi> {};
 
@@ -610,8 +629,7 @@ struct composition_item
     : sor<flag<Kw::Public, kw_public>, flag<Kw::Protected, kw_protected>, equation_section,
           algorithm_section, external_clause, class_annotation, element_item> {};
 /// the end of a class body (`end if` etc. are not: they are stray and reported as errors)
-struct composition_end
-    : sor<seq<kw_end, not_at<sor<kw_if, kw_for, kw_when, kw_while>>>, eof> {};
+struct composition_end : sor<seq<kw_end, not_at<block_keyword>>, eof> {};
 struct composition
     : star<not_at<composition_end>, recover<Sync::Element, must<composition_item>>> {};
 
@@ -686,7 +704,7 @@ struct element
 /// stored-definition : [ within [ name ] ";" ] { [ final ] class-definition ";" }
 struct semi_after_within : seq<semi> {};
 struct within_clause : seq<kw_within, opt<name>, must<semi_after_within>> {};
-struct semi_after_class : seq<semi> {};
+struct semi_after_class : sor<semi, implicit_class_end> {};
 struct top_class_definition : seq<class_definition> {};
 struct top_level_item
     : seq<opt<flag<Kw::Final, kw_final>>, top_class_definition, must<semi_after_class>> {};
@@ -716,6 +734,8 @@ template <typename Name>
 struct analyze_traits<Name, lbrm::syntax::grammar::open_class> : analyze_opt_traits<> {};
 template <typename Name>
 struct analyze_traits<Name, lbrm::syntax::grammar::class_end> : analyze_opt_traits<> {};
+template <typename Name>
+struct analyze_traits<Name, lbrm::syntax::grammar::implicit_class_end> : analyze_opt_traits<> {};
 template <typename Name, typename... R>
 struct analyze_traits<Name, lbrm::syntax::grammar::nest<R...>> : analyze_seq_traits<R...> {};
 template <typename Name, lbrm::syntax::grammar::Sync S, typename R>

@@ -164,6 +164,8 @@ struct ParseState {
     bool reported_any = false;
     std::uint32_t last_error_at = 0;
     bool nesting_exceeded = false;
+    /// where class_end closed a class without consuming an `end` (see implicit_class_end)
+    std::uint32_t implicit_end_at = 0xFFFFFFFFu;
 
     Span span(std::uint32_t b, std::uint32_t e) const { return Span{file, b, e}; }
     /// The end of the last token before offset `at` (skipping the whitespace run that ends there).

@@ -77,6 +77,23 @@ SyntaxError syntax_error(const ParseState& st, std::uint32_t at) {
             return {"P021", span,
                     "expected `:=` in an assignment, found `=` (`=` is for equations)", {}};
     }
+    if constexpr (std::is_same_v<Rule, grammar::equation_item> ||
+                  std::is_same_v<Rule, grammar::statement_item> ||
+                  std::is_same_v<Rule, grammar::composition_item>) {
+        // a stray `end if` (or `else`) whose block was not opened
+        for (std::string_view kw : {"if", "for", "when", "while"}) {
+            if (std::uint32_t k = scan_keyword(t, at); k == 3 && t.compare(at, 3, "end") == 0) {
+                std::uint32_t j = at + 3;
+                while (j < t.size() && (t[j] == ' ' || t[j] == '\t')) ++j;
+                if (t.compare(j, kw.size(), kw) == 0)
+                    return {"P001", st.span(at, static_cast<std::uint32_t>(j + kw.size())),
+                            fmt::format("`end {}` without an open `{}`", kw, kw), {}};
+            }
+        }
+        for (std::string_view kw : {"else", "elseif", "elsewhen"})
+            if (scan_keyword(t, at) == kw.size() && t.compare(at, kw.size(), kw) == 0)
+                return {"P001", span, fmt::format("`{}` without an open `if` or `when`", kw), {}};
+    }
     const char* msg = grammar::error_message<Rule>;
     if (!msg) msg = "syntax error";
     return {"P001", span, fmt::format("{}, found {}", msg, found), {}};
@@ -174,8 +191,14 @@ template <pg::apply_mode A, pg::rewind_mode M, template <typename...> class Acti
           template <typename...> class Control, typename ParseInput>
 bool nest<R...>::match(ParseInput& in, ParseState& st) {
     if (st.depth >= st.limits.max_nesting) {
-        const std::uint32_t at = offset_of(in.current(), st);
-        detail::fail("P013", st.span(at, at + 1),
+        // point at the opening token just read: `(`, `[`, `{`, `if`, `for`, a class name...
+        const std::uint32_t end = st.token_end(offset_of(in.current(), st));
+        std::uint32_t begin = end > 0 ? end - 1 : 0;
+        auto word = [&](char c) {
+            return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_' || (c >= '0' && c <= '9');
+        };
+        while (begin > 0 && word(st.text[begin]) && word(st.text[begin - 1])) --begin;
+        detail::fail("P013", st.span(begin, end),
                      fmt::format("nesting deeper than the limit of {} levels (max_nesting)",
                                  st.limits.max_nesting));
     }
@@ -352,6 +375,7 @@ bool class_end::match(ParseInput& in, ParseState& st) {
     };
     if (!word_at(t, at, "end")) {
         missing();
+        st.implicit_end_at = at;
         return true;
     }
     const std::uint32_t name_at = skip_ws_quietly(st, at + 3);
@@ -375,6 +399,7 @@ bool class_end::match(ParseInput& in, ParseState& st) {
         for (const detail::OpenClass& outer : st.open_classes) {
             if (outer.name == end_name) {
                 missing();
+                st.implicit_end_at = at;
                 return true;
             }
         }
