@@ -1,0 +1,3 @@
+model Dup
+  Real x = 2;
+end Dup;
