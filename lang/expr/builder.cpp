@@ -45,9 +45,7 @@ ExprPtr enumeration(std::int32_t enum_type, std::int64_t index, syntax::Span spa
 }
 
 ExprPtr var(std::int32_t index, syntax::Span span) { return indexed(ExprKind::Var, index, span); }
-ExprPtr local(std::int32_t slot, syntax::Span span) {
-    return indexed(ExprKind::Local, slot, span);
-}
+ExprPtr local(std::int32_t slot, syntax::Span span) { return indexed(ExprKind::Local, slot, span); }
 ExprPtr iterator(std::int32_t slot, syntax::Span span) {
     return indexed(ExprKind::Iterator, slot, span);
 }

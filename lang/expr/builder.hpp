@@ -35,8 +35,7 @@ ExprPtr if_expr(std::vector<ExprPtr> parts, syntax::Span span = {});
 ExprPtr call(flat::Builtin b, std::vector<ExprPtr> args, syntax::Span span = {});
 /// A call of user function `function_index` (into FlatModel::functions); args positional, null =
 /// default.
-ExprPtr call_user(std::int32_t function_index, std::vector<ExprPtr> args,
-                  syntax::Span span = {});
+ExprPtr call_user(std::int32_t function_index, std::vector<ExprPtr> args, syntax::Span span = {});
 ExprPtr array(std::vector<ExprPtr> elements, syntax::Span span = {});
 /// `a[subs...]`; use colon() for `:`.
 ExprPtr index(ExprPtr a, std::vector<ExprPtr> subscripts, syntax::Span span = {});

@@ -172,8 +172,7 @@ std::optional<Value> Evaluator::builtin(const Expr& e) {
             if (v->type == ScalarType::String) return bad(0, "a numeric array", *v);
             if (v->element_count() == 0) {
                 if (v->type == ScalarType::Real)
-                    return Value::real((is_min ? 1 : -1) *
-                                       std::numeric_limits<double>::infinity());
+                    return Value::real((is_min ? 1 : -1) * std::numeric_limits<double>::infinity());
                 error("S224", e.span, fmt::format("`{}` of an empty array", name));
                 return std::nullopt;
             }
@@ -181,9 +180,9 @@ std::optional<Value> Evaluator::builtin(const Expr& e) {
             for (std::int64_t i = 1; i < v->element_count(); ++i) {
                 Value x = v->element(i);
                 bool less = x.type == ScalarType::Real ? x.reals[0] < best.reals[0]
-                                                        : x.ints[0] < best.ints[0];
+                                                       : x.ints[0] < best.ints[0];
                 bool greater = x.type == ScalarType::Real ? x.reals[0] > best.reals[0]
-                                                           : x.ints[0] > best.ints[0];
+                                                          : x.ints[0] > best.ints[0];
                 if (is_min ? less : greater) best = x;
             }
             return best;
@@ -260,9 +259,8 @@ std::optional<Value> Evaluator::builtin(const Expr& e) {
         if (!arg_count(1, 1)) return std::nullopt;
         auto v = arg(0);
         if (!v) return std::nullopt;
-        if (!v->is_scalar() ||
-            (v->type != ScalarType::Enumeration && v->type != ScalarType::Integer &&
-             v->type != ScalarType::Boolean))
+        if (!v->is_scalar() || (v->type != ScalarType::Enumeration &&
+                                v->type != ScalarType::Integer && v->type != ScalarType::Boolean))
             return bad(0, "an enumeration argument", *v);
         return Value::integer(v->ints[0]);
     }
@@ -316,8 +314,8 @@ std::optional<Value> Evaluator::builtin(const Expr& e) {
             bool valid = i + 1 == spec.size() && spec.size() < 16 &&
                          std::string_view("feEgGdioxXc").find(spec[i]) != std::string::npos;
             if (!valid || v->type == ScalarType::String) {
-                error("S203", span_of(4), fmt::format("invalid `format` string `{}` for `String`",
-                                                      f->as_string()));
+                error("S203", span_of(4),
+                      fmt::format("invalid `format` string `{}` for `String`", f->as_string()));
                 return std::nullopt;
             }
             std::string fmt_spec = "%" + spec;
@@ -400,8 +398,8 @@ std::optional<Value> Evaluator::builtin(const Expr& e) {
         Value acc = b == Builtin::Sum ? Value::integer(0) : Value::integer(1);
         if (v->type == ScalarType::Real) acc = Value::real(acc.as_real());
         for (std::int64_t i = 0; i < v->element_count(); ++i) {
-            auto next = scalar_binary(b == Builtin::Sum ? Op::Add : Op::Mul, acc, v->element(i),
-                                      e.span);
+            auto next =
+                scalar_binary(b == Builtin::Sum ? Op::Add : Op::Mul, acc, v->element(i), e.span);
             if (!next) return std::nullopt;
             acc = std::move(*next);
         }
@@ -426,7 +424,9 @@ std::optional<Value> Evaluator::builtin(const Expr& e) {
         if (!arg_count(2, 2)) return std::nullopt;
         auto x = arg(0), y = arg(1);
         if (!x || !y) return std::nullopt;
-        auto is3 = [](const Value& v) { return v.is_numeric() && v.dims == std::vector<std::int64_t>{3}; };
+        auto is3 = [](const Value& v) {
+            return v.is_numeric() && v.dims == std::vector<std::int64_t>{3};
+        };
         if (!is3(*x)) return bad(0, "a numeric 3-vector", *x);
         if (!is3(*y)) return bad(1, "a numeric 3-vector", *y);
         std::vector<Value> out;
@@ -481,8 +481,8 @@ std::optional<Value> Evaluator::builtin(const Expr& e) {
         if (!v->is_numeric() || v->dims.size() != 1) return bad(0, "a numeric vector", *v);
         std::int64_t n = v->dims[0];
         if (!check_elements(n > 3037000499 ? -1 : n * n, e.span)) return std::nullopt;
-        Value r = Value::filled(v->type == ScalarType::Real ? Value::real(0) : Value::integer(0),
-                                {n, n});
+        Value r =
+            Value::filled(v->type == ScalarType::Real ? Value::real(0) : Value::integer(0), {n, n});
         for (std::int64_t i = 0; i < n; ++i) r.set_element(i * n + i, v->element(i));
         return r;
     }
@@ -491,8 +491,9 @@ std::optional<Value> Evaluator::builtin(const Expr& e) {
     case Builtin::Fill: {
         std::size_t first = b == Builtin::Fill ? 1 : 0;
         if (args.size() < first + 1) {
-            error("S204", e.span, fmt::format("`{}` needs at least {} argument{}", name, first + 1,
-                                              first ? "s" : ""));
+            error("S204", e.span,
+                  fmt::format("`{}` needs at least {} argument{}", name, first + 1,
+                              first ? "s" : ""));
             return std::nullopt;
         }
         Value fill = Value::integer(b == Builtin::Ones ? 1 : 0);
@@ -693,8 +694,8 @@ std::optional<Value> Evaluator::builtin(const Expr& e) {
         if (c->as_bool()) return Value::boolean(true);
         auto m = arg(1);
         if (!m) return std::nullopt;
-        std::string msg = m->type == ScalarType::String && m->is_scalar() ? m->as_string()
-                                                                         : describe(*m);
+        std::string msg =
+            m->type == ScalarType::String && m->is_scalar() ? m->as_string() : describe(*m);
         bool warn = false;
         if (has(2)) {
             auto l = arg(2);

@@ -1,8 +1,8 @@
 // Evaluation of flat expressions: leaves, operators on scalars and arrays, indexing, ranges,
 // array constructors and reductions (Modelica 3.6 sections 3.4-3.5, 10.4-10.6). Built-in functions
 // are in builtins.cpp, user functions in interpret.cpp.
-#include "lang/expr/eval_internal.hpp"
 #include "lang/expr/builtins.hpp"
+#include "lang/expr/eval_internal.hpp"
 #include "lang/expr/print.hpp"
 #include "lang/expr/types.hpp"
 
@@ -145,9 +145,7 @@ std::optional<Value> Evaluator::eval(const Expr& e) {
         return std::nullopt;
     case ExprKind::Range: return range(e);
     case ExprKind::Reduction: return reduction(e);
-    case ExprKind::Tuple:
-        error("S200", e.span, "an output list has no value");
-        return std::nullopt;
+    case ExprKind::Tuple: error("S200", e.span, "an output list has no value"); return std::nullopt;
     }
     return std::nullopt;
 }
@@ -161,8 +159,8 @@ std::optional<Value> Evaluator::unary(const Expr& e) {
     Value r = *a;
     if (e.op == Op::Not) {
         if (r.type != ScalarType::Boolean) {
-            error("S201", e.span, fmt::format("`not` needs a Boolean operand, got `{}`",
-                                              type_text(r)));
+            error("S201", e.span,
+                  fmt::format("`not` needs a Boolean operand, got `{}`", type_text(r)));
             return std::nullopt;
         }
         for (auto& x : r.ints) x = x ? 0 : 1;
@@ -252,8 +250,9 @@ const char* verb(Op op) {
 
 std::optional<Value> Evaluator::scalar_binary(Op op, const Value& a, const Value& b, Span span) {
     auto mismatch = [&]() -> std::optional<Value> {
-        error("S201", span, fmt::format("operator `{}` cannot be applied to `{}` and `{}`",
-                                        op_text(op), type_text(a), type_text(b)));
+        error("S201", span,
+              fmt::format("operator `{}` cannot be applied to `{}` and `{}`", op_text(op),
+                          type_text(a), type_text(b)));
         return std::nullopt;
     };
     op = scalar_op(op);
@@ -332,8 +331,8 @@ std::optional<Value> Evaluator::matrix_product(const Value& a, const Value& b, S
     // shapes: [n] * [n] -> scalar; [n] * [n, p] -> [p]; [n, m] * [m] -> [n]; [n, m] * [m, p]
     bool ints = a.type == ScalarType::Integer && b.type == ScalarType::Integer;
     if (!a.is_numeric() || !b.is_numeric() || a.dims.size() > 2 || b.dims.size() > 2) {
-        error("S201", span, fmt::format("cannot multiply `{}` and `{}`", type_text(a),
-                                        type_text(b)));
+        error("S201", span,
+              fmt::format("cannot multiply `{}` and `{}`", type_text(a), type_text(b)));
         return std::nullopt;
     }
     std::int64_t n = a.dims.size() == 2 ? a.dims[0] : 1;
@@ -341,8 +340,9 @@ std::optional<Value> Evaluator::matrix_product(const Value& a, const Value& b, S
     std::int64_t mb = b.dims[0];
     std::int64_t p = b.dims.size() == 2 ? b.dims[1] : 1;
     if (m != mb) {
-        error("S224", span, fmt::format("cannot multiply `{}` and `{}`: inner sizes differ",
-                                        type_text(a), type_text(b)));
+        error("S224", span,
+              fmt::format("cannot multiply `{}` and `{}`: inner sizes differ", type_text(a),
+                          type_text(b)));
         return std::nullopt;
     }
     std::vector<std::int64_t> dims;
@@ -366,7 +366,8 @@ std::optional<Value> Evaluator::matrix_product(const Value& a, const Value& b, S
                 r.ints.push_back(s);
             } else {
                 double s = 0;
-                for (std::int64_t k = 0; k < m; ++k) s += a.as_real(i * m + k) * b.as_real(k * p + j);
+                for (std::int64_t k = 0; k < m; ++k)
+                    s += a.as_real(i * m + k) * b.as_real(k * p + j);
                 r.reals.push_back(s);
             }
         }
@@ -377,8 +378,9 @@ std::optional<Value> Evaluator::matrix_product(const Value& a, const Value& b, S
 std::optional<Value> Evaluator::binary_values(Op op, const Value& a, const Value& b, Span span) {
     if (a.is_scalar() && b.is_scalar()) return scalar_binary(op, a, b, span);
     if (is_relation(op)) {
-        error("S202", span, fmt::format("relation `{}` needs scalar operands, got `{}` and `{}`",
-                                        op_text(op), type_text(a), type_text(b)));
+        error("S202", span,
+              fmt::format("relation `{}` needs scalar operands, got `{}` and `{}`", op_text(op),
+                          type_text(a), type_text(b)));
         return std::nullopt;
     }
     bool broadcast = false;
@@ -389,8 +391,8 @@ std::optional<Value> Evaluator::binary_values(Op op, const Value& a, const Value
         break;
     case Op::Div:
         if (!b.is_scalar()) {
-            error("S207", span, fmt::format("cannot divide `{}` by the array `{}`", type_text(a),
-                                            type_text(b)));
+            error("S207", span,
+                  fmt::format("cannot divide `{}` by the array `{}`", type_text(a), type_text(b)));
             return std::nullopt;
         }
         broadcast = true;
@@ -411,8 +413,10 @@ std::optional<Value> Evaluator::binary_values(Op op, const Value& a, const Value
             }
             return r;
         }
-        error("S207", span, fmt::format("`^` needs a square matrix and a non-negative Integer, got "
-                                        "`{}` and `{}`", type_text(a), type_text(b)));
+        error("S207", span,
+              fmt::format("`^` needs a square matrix and a non-negative Integer, got "
+                          "`{}` and `{}`",
+                          type_text(a), type_text(b)));
         return std::nullopt;
     }
     case Op::ElemAdd:
@@ -423,13 +427,14 @@ std::optional<Value> Evaluator::binary_values(Op op, const Value& a, const Value
     default: break;
     }
     if (!broadcast && (a.is_scalar() || b.is_scalar())) {
-        error("S207", span, fmt::format("cannot {} `{}` and `{}`", verb(op), type_text(a),
-                                        type_text(b)));
+        error("S207", span,
+              fmt::format("cannot {} `{}` and `{}`", verb(op), type_text(a), type_text(b)));
         return std::nullopt;
     }
     if (!a.is_scalar() && !b.is_scalar() && a.dims != b.dims) {
-        error("S224", span, fmt::format("array sizes differ: cannot {} `{}` and `{}`", verb(op),
-                                        type_text(a), type_text(b)));
+        error("S224", span,
+              fmt::format("array sizes differ: cannot {} `{}` and `{}`", verb(op), type_text(a),
+                          type_text(b)));
         return std::nullopt;
     }
     const std::vector<std::int64_t>& dims = a.is_scalar() ? b.dims : a.dims;
@@ -444,10 +449,10 @@ std::optional<Value> Evaluator::binary_values(Op op, const Value& a, const Value
     }
     if (out.empty()) {
         Value r;
-        r.type = (a.type == ScalarType::Real || b.type == ScalarType::Real ||
-                  scalar_op(op) == Op::Div)
-                     ? ScalarType::Real
-                     : a.type;
+        r.type =
+            (a.type == ScalarType::Real || b.type == ScalarType::Real || scalar_op(op) == Op::Div)
+                ? ScalarType::Real
+                : a.type;
         r.dims = dims;
         return r;
     }
@@ -488,8 +493,9 @@ std::optional<Value> Evaluator::array_of(const std::vector<Value>& elems, Span s
     for (const Value& x : elems) {
         bool numeric_mix = x.is_numeric() && r.is_numeric();
         if (x.type != r.type && !numeric_mix) {
-            error("S209", span, fmt::format("array elements of different types: `{}` and `{}`",
-                                            type_text(elems[0]), type_text(x)));
+            error("S209", span,
+                  fmt::format("array elements of different types: `{}` and `{}`",
+                              type_text(elems[0]), type_text(x)));
             return std::nullopt;
         }
         if (x.type == ScalarType::Enumeration && x.enum_type != r.enum_type) {
@@ -497,8 +503,9 @@ std::optional<Value> Evaluator::array_of(const std::vector<Value>& elems, Span s
             return std::nullopt;
         }
         if (x.dims != elems[0].dims) {
-            error("S209", span, fmt::format("array elements of different sizes: `{}` and `{}`",
-                                            type_text(elems[0]), type_text(x)));
+            error("S209", span,
+                  fmt::format("array elements of different sizes: `{}` and `{}`",
+                              type_text(elems[0]), type_text(x)));
             return std::nullopt;
         }
         if (x.type == ScalarType::Real) r.type = ScalarType::Real;
@@ -550,8 +557,9 @@ std::optional<Value> Evaluator::range(const Expr& e) {
     Value r;
     if ((a->type == ScalarType::Enumeration || a->type == ScalarType::Boolean) && !step) {
         if (b->type != a->type || b->enum_type != a->enum_type) {
-            error("S214", e.span, fmt::format("range bounds of different types: `{}` and `{}`",
-                                              type_text(*a), type_text(*b)));
+            error("S214", e.span,
+                  fmt::format("range bounds of different types: `{}` and `{}`", type_text(*a),
+                              type_text(*b)));
             return std::nullopt;
         }
         r.type = a->type;
@@ -671,13 +679,15 @@ std::optional<Value> Evaluator::index(const Expr& e) {
         if (s->type == ScalarType::Real || s->type == ScalarType::String || s->dims.size() > 1) {
             error("S208", (*sub)->span,
                   fmt::format("subscript must be an Integer, Boolean or enumeration scalar or "
-                              "vector, got `{}`", type_text(*s)));
+                              "vector, got `{}`",
+                              type_text(*s)));
             return std::nullopt;
         }
         keep[k] = !s->is_scalar();
         for (std::int64_t i = 0; i < s->element_count(); ++i) {
-            std::int64_t x = s->type == ScalarType::Boolean ? s->ints[static_cast<std::size_t>(i)] + 1
-                                                            : s->ints[static_cast<std::size_t>(i)];
+            std::int64_t x = s->type == ScalarType::Boolean
+                                 ? s->ints[static_cast<std::size_t>(i)] + 1
+                                 : s->ints[static_cast<std::size_t>(i)];
             if (x < 1 || x > size) {
                 error("S223", (*sub)->span,
                       fmt::format("index {} is out of bounds for size {}", x, size));
@@ -796,9 +806,8 @@ std::optional<Value> Evaluator::reduction(const Expr& e) {
         auto flat_array = array_of(collected, e.span);
         if (!flat_array) return std::nullopt;
         Value r = std::move(*flat_array);
-        std::vector<std::int64_t> inner = collected.empty()
-                                              ? std::vector<std::int64_t>{}
-                                              : collected[0].dims;
+        std::vector<std::int64_t> inner =
+            collected.empty() ? std::vector<std::int64_t>{} : collected[0].dims;
         r.dims = outer;
         r.dims.insert(r.dims.end(), inner.begin(), inner.end());
         return r;
@@ -809,9 +818,7 @@ std::optional<Value> Evaluator::reduction(const Expr& e) {
     case flat::Builtin::Product: return Value::integer(1);
     case flat::Builtin::Min: return Value::real(std::numeric_limits<double>::infinity());
     case flat::Builtin::Max: return Value::real(-std::numeric_limits<double>::infinity());
-    default:
-        error("S200", e.span, "unknown reduction");
-        return std::nullopt;
+    default: error("S200", e.span, "unknown reduction"); return std::nullopt;
     }
 }
 
@@ -834,8 +841,7 @@ std::optional<Value> try_evaluate(const flat::Expr& e, EvalContext& ctx, const E
 
 std::optional<std::vector<Value>> call_function(std::int32_t index, const std::vector<Value>& args,
                                                 EvalContext& ctx, syntax::Diagnostics& diags,
-                                                syntax::Span call_site,
-                                                const EvalLimits& limits) {
+                                                syntax::Span call_site, const EvalLimits& limits) {
     detail::Evaluator ev(ctx, &diags, limits);
     std::vector<std::optional<Value>> opt(args.begin(), args.end());
     return ev.call(index, std::move(opt), call_site);

@@ -8,8 +8,8 @@
 // Semantics (Modelica 3.6 sections 3.4-3.7, 10.6, 12.4):
 // - Integer arithmetic is exact on int64; an overflow is an error (S221). `/` and scalar `^` always
 //   give a Real (Modelica 3.4, 10.6.7); `A ^ k` of a square matrix keeps the element type.
-//   `div` truncates towards zero, `mod(x, y) = x - floor(x / y) * y`, `rem(x, y) = x - div(x, y) * y`.
-//   Division by zero (Integer or Real, also in div/mod/rem) is an error (S222) at compile time.
+//   `div` truncates towards zero, `mod(x, y) = x - floor(x / y) * y`, `rem(x, y) = x - div(x, y) *
+//   y`. Division by zero (Integer or Real, also in div/mod/rem) is an error (S222) at compile time.
 // - Real results that are not finite or out of a function's domain (sqrt(-1), log(0)) are errors.
 // - Arrays: elementwise operators need equal sizes; `*` is the matrix/vector product (10.6.4);
 //   scalar-array broadcasting for `*`, `/` (array by scalar), `.op` and `^` of square matrices
@@ -27,8 +27,8 @@
 //   their (actual) argument.
 #pragma once
 
-#include "lang/flatten/flat_model.hpp"
 #include "lang/expr/value.hpp"
+#include "lang/flatten/flat_model.hpp"
 #include "lang/syntax/diagnostics.hpp"
 
 #include <cstdint>

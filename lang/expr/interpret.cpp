@@ -53,9 +53,8 @@ Value default_element(const FunctionVar& d) {
 
 }  // namespace
 
-std::optional<std::vector<Value>> Evaluator::call(std::int32_t index,
-                                                  std::vector<std::optional<Value>> args,
-                                                  Span site) {
+std::optional<std::vector<Value>>
+Evaluator::call(std::int32_t index, std::vector<std::optional<Value>> args, Span site) {
     const auto& fns = ctx_.functions();
     if (index < 0 || static_cast<std::size_t>(index) >= fns.size()) {
         error("S210", site, "call of an unknown function");
@@ -70,9 +69,9 @@ std::optional<std::vector<Value>> Evaluator::call(std::int32_t index,
         return std::nullopt;
     }
     if (args.size() > fn.inputs.size()) {
-        error("S204", site, fmt::format("`{}` takes {} argument{}, got {}", fn.name,
-                                        fn.inputs.size(), fn.inputs.size() == 1 ? "" : "s",
-                                        args.size()));
+        error("S204", site,
+              fmt::format("`{}` takes {} argument{}, got {}", fn.name, fn.inputs.size(),
+                          fn.inputs.size() == 1 ? "" : "s", args.size()));
         return std::nullopt;
     }
     Frame frame;
@@ -101,23 +100,24 @@ std::optional<std::vector<Value>> Evaluator::call(std::int32_t index,
             auto v = eval(*de);
             if (!v) return false;
             if (!v->is_scalar() || v->type == ScalarType::Real || v->type == ScalarType::String) {
-                error("S208", de->span, fmt::format("array size of `{}` must be an Integer",
-                                                    d.name));
+                error("S208", de->span,
+                      fmt::format("array size of `{}` must be an Integer", d.name));
                 return false;
             }
-            dims.push_back(v->type == ScalarType::Enumeration
-                               ? static_cast<std::int64_t>(
-                                     ctx_.enums().at(static_cast<std::size_t>(v->enum_type))
-                                         .literals.size())
-                               : v->ints[0]);
+            dims.push_back(
+                v->type == ScalarType::Enumeration
+                    ? static_cast<std::int64_t>(
+                          ctx_.enums().at(static_cast<std::size_t>(v->enum_type)).literals.size())
+                    : v->ints[0]);
         }
         return true;
     };
     auto bind = [&](std::size_t slot, Value v, Span span) -> bool {
         const FunctionVar& d = fn.locals[slot];
         if (!convert_to(v, d)) {
-            error("S210", span, fmt::format("`{}` of `{}` is {}, got `{}`", d.name, fn.name,
-                                            type_word(d), type_text(v)));
+            error("S210", span,
+                  fmt::format("`{}` of `{}` is {}, got `{}`", d.name, fn.name, type_word(d),
+                              type_text(v)));
             return false;
         }
         std::vector<std::int64_t> dims;
@@ -128,10 +128,11 @@ std::optional<std::vector<Value>> Evaluator::call(std::int32_t index,
         if (!fits) {
             Value shape_only = default_element(d);
             shape_only.dims = dims;
-            error("S224", span, fmt::format("`{}` of `{}` has size {}, got `{}`", d.name, fn.name,
-                                            to_string(type_of_value(shape_only)).substr(
-                                                std::string(type_word(d)).size()),
-                                            type_text(v)));
+            error("S224", span,
+                  fmt::format(
+                      "`{}` of `{}` has size {}, got `{}`", d.name, fn.name,
+                      to_string(type_of_value(shape_only)).substr(std::string(type_word(d)).size()),
+                      type_text(v)));
             return false;
         }
         frame.locals[slot] = std::move(v);
@@ -148,8 +149,9 @@ std::optional<std::vector<Value>> Evaluator::call(std::int32_t index,
             continue;
         }
         if (!d.default_value) {
-            error("S211", site, fmt::format("missing argument `{}` of `{}`, which has no default",
-                                            d.name, fn.name));
+            error("S211", site,
+                  fmt::format("missing argument `{}` of `{}`, which has no default", d.name,
+                              fn.name));
             return std::nullopt;
         }
         auto v = eval(*d.default_value);
@@ -215,8 +217,9 @@ bool Evaluator::assign(const Expr& lhs, const Value& value, Span span) {
     const FunctionVar& d = frame_->fn->locals[slot];
     Value v = value;
     if (!convert_to(v, d)) {
-        error("S213", span, fmt::format("cannot assign `{}` to `{}` of type {}", type_text(v),
-                                        d.name, type_word(d)));
+        error("S213", span,
+              fmt::format("cannot assign `{}` to `{}` of type {}", type_text(v), d.name,
+                          type_word(d)));
         return false;
     }
     if (lhs.kind == ExprKind::Local) {
@@ -229,8 +232,8 @@ bool Evaluator::assign(const Expr& lhs, const Value& value, Span span) {
                 if (d.dims[k] && cur->dims[k] != v.dims[k]) fits = false;
         }
         if (!fits) {
-            error("S224", span, fmt::format("cannot assign `{}` to `{}`: sizes differ",
-                                            type_text(v), d.name));
+            error("S224", span,
+                  fmt::format("cannot assign `{}` to `{}`: sizes differ", type_text(v), d.name));
             return false;
         }
         cur = std::move(v);
@@ -265,8 +268,8 @@ bool Evaluator::assign(const Expr& lhs, const Value& value, Span span) {
         }
         if (!s->is_scalar()) kept.push_back(s->element_count());
         for (std::int64_t i = 0; i < s->element_count(); ++i) {
-            std::int64_t x = s->ints[static_cast<std::size_t>(i)] +
-                             (s->type == ScalarType::Boolean ? 1 : 0);
+            std::int64_t x =
+                s->ints[static_cast<std::size_t>(i)] + (s->type == ScalarType::Boolean ? 1 : 0);
             if (x < 1 || x > arr.dims[k]) {
                 error("S223", (*sub)->span,
                       fmt::format("index {} is out of bounds for size {}", x, arr.dims[k]));
@@ -276,8 +279,9 @@ bool Evaluator::assign(const Expr& lhs, const Value& value, Span span) {
         }
     }
     if (v.dims != kept) {
-        error("S224", span, fmt::format("cannot assign `{}` to a part of `{}` of size {}",
-                                        type_text(v), d.name, kept.empty() ? 1 : element_count(kept)));
+        error("S224", span,
+              fmt::format("cannot assign `{}` to a part of `{}` of size {}", type_text(v), d.name,
+                          kept.empty() ? 1 : element_count(kept)));
         return false;
     }
     auto st = strides(arr.dims);
@@ -321,8 +325,9 @@ Flow Evaluator::exec(const flat::Statement& s) {
             auto outs = call(c.index, std::move(args), c.span);
             if (!outs) return Flow::Error;
             if (s.lhs->args.size() > outs->size()) {
-                error("S213", s.span, fmt::format("{} targets for a function with {} outputs",
-                                                  s.lhs->args.size(), outs->size()));
+                error("S213", s.span,
+                      fmt::format("{} targets for a function with {} outputs", s.lhs->args.size(),
+                                  outs->size()));
                 return Flow::Error;
             }
             for (std::size_t k = 0; k < s.lhs->args.size(); ++k)

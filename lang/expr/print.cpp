@@ -18,7 +18,9 @@ std::string NameContext::function_name(std::int32_t index) const {
     return "f" + std::to_string(index);
 }
 std::string NameContext::local_name(std::int32_t slot) const { return "l" + std::to_string(slot); }
-std::string NameContext::iterator_name(std::int32_t slot) const { return "i" + std::to_string(slot); }
+std::string NameContext::iterator_name(std::int32_t slot) const {
+    return "i" + std::to_string(slot);
+}
 
 std::string FlatNames::variable_name(std::int32_t index) const {
     if (index >= 0 && static_cast<std::size_t>(index) < model_.variables.size())
@@ -126,8 +128,7 @@ public:
         case ExprKind::Unary: return e.op == Op::Not ? kNot : kAdd;
         case ExprKind::Binary:
             // `-a * b` reads as a negation: it needs the parentheses a unary minus needs
-            return binary_level(e.op) == kMul && starts_with_minus(e) ? kAdd
-                                                                       : binary_level(e.op);
+            return binary_level(e.op) == kMul && starts_with_minus(e) ? kAdd : binary_level(e.op);
         case ExprKind::If: return kIf;
         case ExprKind::Range: return kRange;
         default: return kPrimary;
@@ -367,7 +368,9 @@ void print_statements(std::ostream& out, const std::vector<flat::Statement>& bod
             if (s.level) out << ", " << text(s.level);
             out << ");\n";
             break;
-        case flat::StatementKind::Terminate: out << "terminate(" << text(s.message) << ");\n"; break;
+        case flat::StatementKind::Terminate:
+            out << "terminate(" << text(s.message) << ");\n";
+            break;
         case flat::StatementKind::When:
             for (std::size_t i = 0; i < s.branches.size(); ++i) {
                 if (i) pad(out, indent);

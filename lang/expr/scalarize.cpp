@@ -338,15 +338,16 @@ std::optional<Shaped> Scalarizer::binary_expr(const Expr& e) {
     if (!a) return std::nullopt;
     auto b = expand(e.args[1], e.span);
     if (!b) return std::nullopt;
-    if (a->is_scalar() && b->is_scalar()) return scalar(bin(e.op, a->elems[0], b->elems[0], e.span));
+    if (a->is_scalar() && b->is_scalar())
+        return scalar(bin(e.op, a->elems[0], b->elems[0], e.span));
     switch (e.op) {
     case Op::Mul: {
         if (a->is_scalar() || b->is_scalar()) return elementwise(Op::Mul, *a, *b, e.span);
         if (!materialize(*a, e.span) || !materialize(*b, e.span)) return std::nullopt;
         if (a->dims.size() > 2 || b->dims.size() > 2 || a->dims.back() != b->dims[0])
-            return none("S207", e.span,
-                        fmt::format("cannot multiply {} and {}", dims_text(a->dims),
-                                    dims_text(b->dims)));
+            return none(
+                "S207", e.span,
+                fmt::format("cannot multiply {} and {}", dims_text(a->dims), dims_text(b->dims)));
         std::int64_t n = a->dims.size() == 2 ? a->dims[0] : 1, m = a->dims.back();
         std::int64_t p = b->dims.size() == 2 ? b->dims[1] : 1;
         Shaped r;
@@ -384,8 +385,7 @@ std::optional<Shaped> Scalarizer::binary_expr(const Expr& e) {
                     std::vector<ExprPtr> terms;
                     for (std::int64_t q = 0; q < n; ++q)
                         terms.push_back(bin(Op::Mul, r.elems[static_cast<std::size_t>(i * n + q)],
-                                            a->elems[static_cast<std::size_t>(q * n + j)],
-                                            e.span));
+                                            a->elems[static_cast<std::size_t>(q * n + j)], e.span));
                     next.elems.push_back(sum_of(std::move(terms), e.span, false));
                 }
             r = std::move(next);
@@ -393,8 +393,7 @@ std::optional<Shaped> Scalarizer::binary_expr(const Expr& e) {
         return r;
     }
     case Op::Div:
-        if (!b->is_scalar())
-            return none("S207", e.span, "cannot divide by an array");
+        if (!b->is_scalar()) return none("S207", e.span, "cannot divide by an array");
         return elementwise(Op::Div, *a, *b, e.span);
     case Op::Add:
     case Op::Sub:
@@ -495,8 +494,8 @@ std::optional<Shaped> Scalarizer::index_expr(const Expr& e) {
                         "subscript must be an Integer, Boolean or enumeration scalar or vector");
         if (!v->is_scalar()) kept.push_back(v->element_count());
         for (std::int64_t i = 0; i < v->element_count(); ++i) {
-            std::int64_t x = v->ints[static_cast<std::size_t>(i)] +
-                             (v->type == ScalarType::Boolean ? 1 : 0);
+            std::int64_t x =
+                v->ints[static_cast<std::size_t>(i)] + (v->type == ScalarType::Boolean ? 1 : 0);
             if (x < 1 || x > size)
                 return none("S223", sub->span,
                             fmt::format("index {} is out of bounds for size {}", x, size));
@@ -612,8 +611,8 @@ std::optional<Shaped> Scalarizer::builtin(const Expr& e) {
         return s;
     };
     auto zero = [&](bool real) { return real ? expr::real(0, e.span) : integer(0, e.span); };
-    auto each = [&](std::size_t which, const std::function<ExprPtr(const ExprPtr&)>& make)
-        -> std::optional<Shaped> {
+    auto each = [&](std::size_t which,
+                    const std::function<ExprPtr(const ExprPtr&)>& make) -> std::optional<Shaped> {
         auto a = arg(which);
         if (!a) return std::nullopt;
         for (ExprPtr& x : a->elems) x = fold(make(x));
@@ -696,9 +695,9 @@ std::optional<Shaped> Scalarizer::builtin(const Expr& e) {
         auto a = arg(0);
         if (!a) return std::nullopt;
         bool real = element_real(e);
-        if (a->elems.empty()) return scalar(b == Builtin::Sum ? zero(real)
-                                                              : (real ? expr::real(1, e.span)
-                                                                      : integer(1, e.span)));
+        if (a->elems.empty())
+            return scalar(b == Builtin::Sum ? zero(real)
+                                            : (real ? expr::real(1, e.span) : integer(1, e.span)));
         ExprPtr acc = a->elems[0];
         for (std::size_t i = 1; i < a->elems.size(); ++i)
             acc = bin(b == Builtin::Sum ? Op::Add : Op::Mul, acc, a->elems[i], e.span);
@@ -741,7 +740,8 @@ std::optional<Shaped> Scalarizer::builtin(const Expr& e) {
         Shaped r;
         r.dims = {3};
         for (int i = 0; i < 3; ++i) {
-            auto j = static_cast<std::size_t>((i + 1) % 3), k = static_cast<std::size_t>((i + 2) % 3);
+            auto j = static_cast<std::size_t>((i + 1) % 3),
+                 k = static_cast<std::size_t>((i + 2) % 3);
             r.elems.push_back(bin(Op::Sub, bin(Op::Mul, x->elems[j], y->elems[k], e.span),
                                   bin(Op::Mul, x->elems[k], y->elems[j], e.span), e.span));
         }

@@ -228,9 +228,9 @@ std::optional<ExprType> Typer::binary(const Expr& e) {
     if (!b) return std::nullopt;
     Op op = e.op;
     auto mismatch = [&](const char* code) {
-        return fail(code, e.span,
-                    fmt::format("type mismatch: cannot {} `{}` and `{}`", verb(op), text(*a),
-                                text(*b)));
+        return fail(
+            code, e.span,
+            fmt::format("type mismatch: cannot {} `{}` and `{}`", verb(op), text(*a), text(*b)));
     };
     if (a->no_value || b->no_value) return mismatch("S201");
     switch (op) {
@@ -349,12 +349,12 @@ std::optional<ExprType> Typer::array(const Expr& e, const std::vector<flat::Expr
         }
         if (!same_element_type(*elem, *t))
             return fail("S209", elems[i]->span,
-                        fmt::format("array elements of different types: `{}` and `{}`",
-                                    text(*elem), text(*t)));
+                        fmt::format("array elements of different types: `{}` and `{}`", text(*elem),
+                                    text(*t)));
         if (!dims_fit(elem->dims, t->dims))
             return fail("S209", elems[i]->span,
-                        fmt::format("array elements of different sizes: `{}` and `{}`",
-                                    text(*elem), text(*t)));
+                        fmt::format("array elements of different sizes: `{}` and `{}`", text(*elem),
+                                    text(*t)));
         elem->scalar = promote(*elem, *t);
         elem->dims = merge_dims(elem->dims, t->dims);
     }
@@ -502,8 +502,8 @@ std::optional<ExprType> Typer::reduction(const Expr& e) {
     }
 }
 
-std::vector<std::int64_t> Typer::declared_dims(const flat::Function& fn,
-                                               const flat::FunctionVar& d, const Expr& call,
+std::vector<std::int64_t> Typer::declared_dims(const flat::Function& fn, const flat::FunctionVar& d,
+                                               const Expr& call,
                                                const std::vector<std::optional<ExprType>>& args) {
     // A declared size may use the inputs (`output Real y[size(x, 1)]`, `input Integer n;
     // output Real z[n]`): replace `size(input, k)` by the argument's known size and an input by
@@ -517,8 +517,8 @@ std::vector<std::int64_t> Typer::declared_dims(const flat::Function& fn,
             x->args[0] && x->args[0]->kind == ExprKind::Local) {
             auto it = slot_to_input.find(x->args[0]->index);
             std::int64_t k = size_value(subst(x->args[1]));
-            if (it != slot_to_input.end() && it->second < args.size() && args[it->second] && k >= 1 &&
-                static_cast<std::size_t>(k) <= args[it->second]->ndims()) {
+            if (it != slot_to_input.end() && it->second < args.size() && args[it->second] &&
+                k >= 1 && static_cast<std::size_t>(k) <= args[it->second]->ndims()) {
                 std::int64_t n = args[it->second]->dims[static_cast<std::size_t>(k - 1)];
                 return n >= 0 ? integer(n) : x;
             }
@@ -601,8 +601,8 @@ std::optional<ExprType> Typer::user_call(const Expr& e, std::vector<ExprType>* a
         ExprType want = var_type(d, declared_dims(fn, d, e, args));
         if (!assignable(*args[k], want))
             return fail("S210", e.args[k]->span,
-                        fmt::format("argument `{}` of `{}` must be `{}`, got `{}`", d.name,
-                                    fn.name, text(want), text(*args[k])));
+                        fmt::format("argument `{}` of `{}` must be `{}`, got `{}`", d.name, fn.name,
+                                    text(want), text(*args[k])));
     }
     if (fn.outputs.empty()) {
         if (all_outputs) all_outputs->clear();
@@ -703,8 +703,7 @@ std::optional<ExprType> Typer::builtin(const Expr& e) {
     case Builtin::Homotopy:
         if (!count(2, 2)) return std::nullopt;
         if (!same_element_type(*t[0], *t[1]) || !dims_fit(t[0]->dims, t[1]->dims))
-            return need(1, fmt::format("`simplified` of the type of `actual` (`{}`)",
-                                       text(*t[0])));
+            return need(1, fmt::format("`simplified` of the type of `actual` (`{}`)", text(*t[0])));
         return t[0];
     case Builtin::Delay:
         if (!count(2, 3)) return std::nullopt;
@@ -758,8 +757,7 @@ std::optional<ExprType> Typer::builtin(const Expr& e) {
             r.dims.clear();
             return r;
         }
-        if (!t[0]->is_scalar() || t[0]->scalar == ScalarType::String)
-            return need(0, "a scalar");
+        if (!t[0]->is_scalar() || t[0]->scalar == ScalarType::String) return need(0, "a scalar");
         if (!t[1]->is_scalar() || !same_element_type(*t[0], *t[1]))
             return need(1, fmt::format("a scalar like `{}`", text(*t[0])));
         return ExprType{promote(*t[0], *t[1]), t[0]->enum_type, {}, false};
@@ -776,8 +774,8 @@ std::optional<ExprType> Typer::builtin(const Expr& e) {
         return ExprType::integer();
     case Builtin::IntegerOfEnum:
         if (!count(1, 1)) return std::nullopt;
-        if (!t[0]->is_scalar() || (t[0]->scalar != ScalarType::Enumeration &&
-                                   t[0]->scalar != ScalarType::Boolean))
+        if (!t[0]->is_scalar() ||
+            (t[0]->scalar != ScalarType::Enumeration && t[0]->scalar != ScalarType::Boolean))
             return need(0, "an enumeration value");
         return ExprType::integer();
     case Builtin::StringOf:
@@ -801,8 +799,7 @@ std::optional<ExprType> Typer::builtin(const Expr& e) {
             std::int64_t k = size_value(args[1]);
             if (k >= 0 && (k < 1 || k > static_cast<std::int64_t>(t[0]->ndims())))
                 return fail("S223", args[1]->span,
-                            fmt::format("dimension {} is out of bounds for `{}`", k,
-                                        text(*t[0])));
+                            fmt::format("dimension {} is out of bounds for `{}`", k, text(*t[0])));
         }
         return ExprType::integer();
     case Builtin::Ndims:
@@ -844,8 +841,9 @@ std::optional<ExprType> Typer::builtin(const Expr& e) {
     case Builtin::Fill: {
         std::size_t first = b == Builtin::Fill ? 1 : 0;
         if (args.size() < first + 1)
-            return fail("S204", e.span, fmt::format("`{}` needs at least {} argument{}", name,
-                                                    first + 1, first ? "s" : ""));
+            return fail("S204", e.span,
+                        fmt::format("`{}` needs at least {} argument{}", name, first + 1,
+                                    first ? "s" : ""));
         std::vector<std::int64_t> dims;
         for (std::size_t i = first; i < args.size(); ++i) {
             if (!int_scalar(i)) return need(i, "Integer sizes");
@@ -871,8 +869,7 @@ std::optional<ExprType> Typer::builtin(const Expr& e) {
         const ExprType& first = *t[1];
         if (k >= 0 && (k < 1 || k > static_cast<std::int64_t>(first.ndims())))
             return fail("S203", args[0]->span,
-                        fmt::format("`cat` dimension {} is out of range for `{}`", k,
-                                    text(first)));
+                        fmt::format("`cat` dimension {} is out of range for `{}`", k, text(first)));
         ExprType r = first;
         for (std::size_t i = 2; i < args.size(); ++i) {
             const ExprType& p = *t[i];
@@ -986,7 +983,8 @@ FunctionTypeContext::FunctionTypeContext(TypeContext& outer, const flat::Functio
                     if (v->is_scalar() && v->type == ScalarType::Integer) n = v->ints[0];
                 } else if (EvalContext* ev = outer_.evaluator()) {
                     auto val = try_evaluate(*de, *ev);
-                    if (val && val->is_scalar() && val->type == ScalarType::Integer) n = val->ints[0];
+                    if (val && val->is_scalar() && val->type == ScalarType::Integer)
+                        n = val->ints[0];
                 }
             }
             dims.push_back(n);
@@ -1021,9 +1019,9 @@ bool check_statements(const std::vector<flat::Statement>& body, TypeContext& ctx
         if (!t) {
             ok = false;
         } else if (t->scalar != ScalarType::Boolean || !t->is_scalar()) {
-            diags.error("S206", c->span,
-                        fmt::format("{} condition must be a Boolean scalar, got `{}`", what,
-                                    text(*t)));
+            diags.error(
+                "S206", c->span,
+                fmt::format("{} condition must be a Boolean scalar, got `{}`", what, text(*t)));
             ok = false;
         }
     };
@@ -1050,9 +1048,9 @@ bool check_statements(const std::vector<flat::Statement>& body, TypeContext& ctx
                     if (!lt) {
                         ok = false;
                     } else if (!assignable((*outs)[k], *lt)) {
-                        diags.error("S213", s.lhs->args[k]->span,
-                                    fmt::format("cannot assign `{}` to `{}`", text((*outs)[k]),
-                                                text(*lt)));
+                        diags.error(
+                            "S213", s.lhs->args[k]->span,
+                            fmt::format("cannot assign `{}` to `{}`", text((*outs)[k]), text(*lt)));
                         ok = false;
                     }
                 }

@@ -37,10 +37,10 @@ namespace lbrm::expr {
 
 struct ExprType {
     ScalarType scalar = ScalarType::Real;
-    std::int32_t enum_type = -1;      ///< into FlatModel::enums for Enumeration
-    std::vector<std::int64_t> dims;   ///< empty for a scalar; -1 = size unknown at compile time
-    bool no_value = false;            ///< a statement-like call: assert, terminate, reinit, or a
-                                      ///< function without outputs
+    std::int32_t enum_type = -1;     ///< into FlatModel::enums for Enumeration
+    std::vector<std::int64_t> dims;  ///< empty for a scalar; -1 = size unknown at compile time
+    bool no_value = false;           ///< a statement-like call: assert, terminate, reinit, or a
+                                     ///< function without outputs
 
     bool is_scalar() const { return dims.empty() && !no_value; }
     bool is_numeric() const { return scalar == ScalarType::Real || scalar == ScalarType::Integer; }

@@ -10,7 +10,8 @@
 // - Real: the shortest digits that read back to the same double (std::to_chars), in fixed
 //   notation for magnitudes in [1e-5, 1e16) (`0.1`, `100000.0`), else scientific with the
 //   exponent written without `+` or leading zeros (`1e-6`, `2.5e20`); an integral fixed number
-//   gets `.0` (`2.0`), so a Real never prints like an Integer. Non-finite values print `inf`, `-inf`, `nan`.
+//   gets `.0` (`2.0`), so a Real never prints like an Integer. Non-finite values print `inf`,
+//   `-inf`, `nan`.
 // - Boolean: `true`, `false`. String: double-quoted with `\"`, `\\`, `\n`, `\t`, `\r` escaped.
 // - Enumeration: `E.a` with the enumeration's qualified name (needs `enums`; without them
 //   `enumeration(3)` style is printed as a fallback).
@@ -61,9 +62,7 @@ struct Value {
     void set_element(std::int64_t i, const Value& scalar);
     /// The sub-array `this[k]` (1-based along the first dimension), e.g. a row of a matrix.
     Value slice_first(std::int64_t k) const;
-    bool is_numeric() const {
-        return type == ScalarType::Real || type == ScalarType::Integer;
-    }
+    bool is_numeric() const { return type == ScalarType::Real || type == ScalarType::Integer; }
     /// Same type, shape and elements (Reals compared exactly).
     bool operator==(const Value& other) const;
 };
@@ -75,4 +74,3 @@ std::int64_t element_count(const std::vector<std::int64_t>& dims);
 std::string to_string(const Value& v, const std::vector<flat::EnumType>* enums = nullptr);
 
 }  // namespace lbrm::expr
-

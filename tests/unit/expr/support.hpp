@@ -87,16 +87,16 @@ inline Value reals(std::vector<double> xs, std::vector<std::int64_t> dims = {}) 
     Value v;
     v.type = ScalarType::Real;
     v.reals = std::move(xs);
-    v.dims = dims.empty() ? std::vector<std::int64_t>{static_cast<std::int64_t>(v.reals.size())}
-                          : dims;
+    v.dims =
+        dims.empty() ? std::vector<std::int64_t>{static_cast<std::int64_t>(v.reals.size())} : dims;
     return v;
 }
 inline Value ints(std::vector<std::int64_t> xs, std::vector<std::int64_t> dims = {}) {
     Value v;
     v.type = ScalarType::Integer;
     v.ints = std::move(xs);
-    v.dims = dims.empty() ? std::vector<std::int64_t>{static_cast<std::int64_t>(v.ints.size())}
-                          : dims;
+    v.dims =
+        dims.empty() ? std::vector<std::int64_t>{static_cast<std::int64_t>(v.ints.size())} : dims;
     return v;
 }
 
@@ -110,8 +110,6 @@ inline flat::ExprPtr bin(Op op, flat::ExprPtr a, flat::ExprPtr b) {
     return binary(op, std::move(a), std::move(b));
 }
 inline flat::ExprPtr arr(std::vector<flat::ExprPtr> xs) { return array(std::move(xs)); }
-inline flat::ExprPtr fn(Builtin b, std::vector<flat::ExprPtr> xs) {
-    return call(b, std::move(xs));
-}
+inline flat::ExprPtr fn(Builtin b, std::vector<flat::ExprPtr> xs) { return call(b, std::move(xs)); }
 
 }  // namespace lbrm::expr::test

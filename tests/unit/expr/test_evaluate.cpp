@@ -70,8 +70,7 @@ TEST_CASE("relations, logic, strings, enumerations, if") {
     CHECK(r.show(bin(Op::Add, B(true), I(1))).starts_with("error S201"));
     CHECK(r.show(if_expr({B(false), I(1), B(true), I(2), I(3)})) == "2");
     // short circuit: the right side is not evaluated
-    CHECK(r.show(bin(Op::And, B(false), bin(Op::Gt, bin(Op::Div, I(1), I(0)), I(0)))) ==
-          "false");
+    CHECK(r.show(bin(Op::And, B(false), bin(Op::Gt, bin(Op::Div, I(1), I(0)), I(0)))) == "false");
     CHECK(r.show(fn(Builtin::IntegerOfEnum, {enumeration(0, 2)})) == "2");
     CHECK(r.show(fn(Builtin::StringOf, {enumeration(0, 3)})) == "\"c\"");
     CHECK(r.show(enumeration(0, 3)) == "E.c");

@@ -89,7 +89,7 @@ Function factorial() {
     return make("fact", {input("n", ScalarType::Integer), output("y", ScalarType::Integer)},
                 {if_stmt(bin(Op::Le, local(0), I(1)), {assign(local(1), I(1))},
                          {assign(local(1), bin(Op::Mul, local(0),
-                                                call_user(0, {bin(Op::Sub, local(0), I(1))})))})});
+                                               call_user(0, {bin(Op::Sub, local(0), I(1))})))})});
 }
 
 }  // namespace
@@ -112,8 +112,9 @@ TEST_CASE("recursive function and the call depth limit") {
     CHECK(r.show(call_user(1, {I(50)}), lim) ==
           "error S228: function call depth limit (50) exceeded calling `down`");
     // the default limit stops an unbounded recursion without a stack overflow
-    Function loop = make("loop", {input("n", ScalarType::Integer), output("y", ScalarType::Integer)},
-                         {assign(local(1), call_user(2, {bin(Op::Add, local(0), I(1))}))});
+    Function loop =
+        make("loop", {input("n", ScalarType::Integer), output("y", ScalarType::Integer)},
+             {assign(local(1), call_user(2, {bin(Op::Add, local(0), I(1))}))});
     r.ctx.fns.push_back(loop);
     CHECK(r.show(call_user(2, {I(0)})).starts_with("error S228"));
     auto outs = call_function(0, {Value::integer(5)}, r.ctx, r.diags, {});
@@ -126,10 +127,8 @@ TEST_CASE("defaults for missing inputs, evaluated in order") {
     // function f: input Real x; input Real y = x + 1; output Real z = x * y;
     FunctionVar z = output("z");
     z.default_value = bin(Op::Mul, local(0), local(1));
-    r.ctx.fns.push_back(make("f", {input("x"), input("y", ScalarType::Real, {},
-                                                       bin(Op::Add, local(0), I(1))),
-                                   z},
-                             {}));
+    r.ctx.fns.push_back(make(
+        "f", {input("x"), input("y", ScalarType::Real, {}, bin(Op::Add, local(0), I(1))), z}, {}));
     CHECK(r.show(call_user(0, {R(2)})) == "6.0");
     CHECK(r.show(call_user(0, {R(2), nullptr})) == "6.0");
     CHECK(r.show(call_user(0, {R(2), R(5)})) == "10.0");
@@ -154,13 +153,15 @@ TEST_CASE("multiple outputs, tuple assignment, return") {
     CHECK(to_string((*outs)[1]) == "6.0");
     CHECK(r.show(call_user(0, {R(2), R(3)})) == "5.0");  // first output in an expression
     // function g: input Real a; output Real q; protected Real s, p; (s, p) := sp(a, a); q := p - s
-    r.ctx.fns.push_back(make("g", {input("a"), output("q"), protected_var("s"), protected_var("p")},
-                             {assign(tuple({local(2), local(3)}), call_user(0, {local(0), local(0)})),
-                              assign(local(1), bin(Op::Sub, local(3), local(2)))}));
+    r.ctx.fns.push_back(
+        make("g", {input("a"), output("q"), protected_var("s"), protected_var("p")},
+             {assign(tuple({local(2), local(3)}), call_user(0, {local(0), local(0)})),
+              assign(local(1), bin(Op::Sub, local(3), local(2)))}));
     CHECK(r.show(call_user(1, {R(4)})) == "8.0");
     // skipped output
-    r.ctx.fns.push_back(make("h", {input("a"), output("q")},
-                             {assign(tuple({nullptr, local(1)}), call_user(0, {local(0), R(10)}))}));
+    r.ctx.fns.push_back(
+        make("h", {input("a"), output("q")},
+             {assign(tuple({nullptr, local(1)}), call_user(0, {local(0), R(10)}))}));
     CHECK(r.show(call_user(2, {R(4)})) == "40.0");
 }
 
@@ -188,11 +189,10 @@ TEST_CASE("`:` sized inputs and locals, element assignment, for loops") {
     CHECK(r.show(call_user(1, {C(reals({1, 2}))})) ==
           "error S224: `v` of `three` has size [3], got `Real[2]`");
     // slice assignment: w[2:3] := {7, 8}
-    r.ctx.fns.push_back(make("sl", {input("n", ScalarType::Integer),
-                                    output("w", ScalarType::Real, {I(3)})},
-                             {assign(index(local(1), {range(I(2), nullptr, I(3))}),
-                                     arr({I(7), I(8)})),
-                              assign(index(local(1), {I(4)}), I(1))}));
+    r.ctx.fns.push_back(
+        make("sl", {input("n", ScalarType::Integer), output("w", ScalarType::Real, {I(3)})},
+             {assign(index(local(1), {range(I(2), nullptr, I(3))}), arr({I(7), I(8)})),
+              assign(index(local(1), {I(4)}), I(1))}));
     CHECK(r.show(call_user(2, {I(0)})) == "error S223: index 4 is out of bounds for size 3");
 }
 
@@ -204,9 +204,9 @@ TEST_CASE("while, break and the loop iteration limit") {
     k.default_value = I(0);
     r.ctx.fns.push_back(make(
         "cnt", {input("n", ScalarType::Integer), k},
-        {while_stmt(B(true), {if_stmt(bin(Op::Ge, local(1), local(0)),
-                                      {simple(StatementKind::Break)}, {}),
-                              assign(local(1), bin(Op::Add, local(1), I(1)))})}));
+        {while_stmt(B(true),
+                    {if_stmt(bin(Op::Ge, local(1), local(0)), {simple(StatementKind::Break)}, {}),
+                     assign(local(1), bin(Op::Add, local(1), I(1)))})}));
     CHECK(r.show(call_user(0, {I(1000)})) == "1000");
     EvalLimits lim;
     lim.max_loop_iterations = 100;
@@ -226,8 +226,8 @@ TEST_CASE("assert, unassigned outputs and use before assignment") {
     CHECK(r.show(call_user(0, {R(-4)})) == "error S226: assertion failed: x must be positive");
     r.ctx.fns.push_back(make("noout", {input("x"), output("y")}, {}));
     CHECK(r.show(call_user(1, {R(1)})) == "error S232: output `y` of `noout` is not assigned");
-    r.ctx.fns.push_back(make("early", {input("x"), output("y"), protected_var("t")},
-                             {assign(local(1), local(2))}));
+    r.ctx.fns.push_back(
+        make("early", {input("x"), output("y"), protected_var("t")}, {assign(local(1), local(2))}));
     CHECK(r.show(call_user(2, {R(1)})) == "error S231: `t` is used before it has a value");
     // warning level continues
     r.ctx.ens = {{"AssertionLevel", {"error", "warning"}}};
@@ -240,12 +240,12 @@ TEST_CASE("assert, unassigned outputs and use before assignment") {
 TEST_CASE("types of function calls and function bodies") {
     Run r;
     auto n = fn(Builtin::Size, {local(0), I(1)});
-    r.ctx.fns.push_back(make("dbl", {input("v", ScalarType::Real, {nullptr}),
-                                     output("w", ScalarType::Real, {n})},
-                             {assign(local(1), bin(Op::Mul, I(2), local(0)))}));
-    r.ctx.fns.push_back(make("zeros_n", {input("m", ScalarType::Integer),
-                                         output("w", ScalarType::Real, {local(0)})},
-                             {assign(local(1), fn(Builtin::Fill, {R(0), local(0)}))}));
+    r.ctx.fns.push_back(
+        make("dbl", {input("v", ScalarType::Real, {nullptr}), output("w", ScalarType::Real, {n})},
+             {assign(local(1), bin(Op::Mul, I(2), local(0)))}));
+    r.ctx.fns.push_back(make(
+        "zeros_n", {input("m", ScalarType::Integer), output("w", ScalarType::Real, {local(0)})},
+        {assign(local(1), fn(Builtin::Fill, {R(0), local(0)}))}));
     CHECK(r.type(call_user(0, {C(reals({1, 2, 3}))})) == "Real[3]");
     CHECK(r.type(call_user(0, {arr({var(0), var(1)})})) == "Real[2]");
     CHECK(r.type(call_user(1, {I(4)})) == "Real[4]");
@@ -253,8 +253,8 @@ TEST_CASE("types of function calls and function bodies") {
           "error S210: argument `v` of `dbl` must be `Real[:]`, got `String`");
     CHECK(r.type(call_user(0, {})).starts_with("error S211"));
     CHECK(check_function(r.ctx.fns[0], r.ctx, r.diags));
-    Function bad = make("bad", {input("x"), output("y", ScalarType::Boolean)},
-                        {assign(local(1), local(0))});
+    Function bad =
+        make("bad", {input("x"), output("y", ScalarType::Boolean)}, {assign(local(1), local(0))});
     CHECK(!check_function(bad, r.ctx, r.diags));
     CHECK(r.diags.all().back().message == "cannot assign `Real` to `Boolean`");
 }

@@ -159,8 +159,8 @@ struct Gen {
         case 1: return if_expr({boolean_expr(depth - 1), numeric(depth - 1), numeric(depth - 1)});
         case 2: return fn(Builtin::Sin, {numeric(depth - 1)});
         default: {
-            static const Op ops[] = {Op::Add, Op::Sub, Op::Mul, Op::Div, Op::Pow,
-                                     Op::ElemAdd, Op::ElemSub, Op::ElemMul};
+            static const Op ops[] = {Op::Add, Op::Sub,     Op::Mul,     Op::Div,
+                                     Op::Pow, Op::ElemAdd, Op::ElemSub, Op::ElemMul};
             return bin(ops[pick(8)], numeric(depth - 1), numeric(depth - 1));
         }
         }
@@ -169,8 +169,9 @@ struct Gen {
         if (depth == 0) return B(pick(2) == 0);
         switch (pick(4)) {
         case 0: return unary(Op::Not, boolean_expr(depth - 1));
-        case 1: return bin(pick(2) ? Op::And : Op::Or, boolean_expr(depth - 1),
-                           boolean_expr(depth - 1));
+        case 1:
+            return bin(pick(2) ? Op::And : Op::Or, boolean_expr(depth - 1),
+                       boolean_expr(depth - 1));
         default: {
             static const Op rel[] = {Op::Lt, Op::Le, Op::Gt, Op::Ge, Op::Eq, Op::Ne};
             return bin(rel[pick(6)], numeric(depth - 1), numeric(depth - 1));
@@ -233,16 +234,15 @@ TEST_CASE("print_function and print_statements") {
     m.functions = {f};
     std::ostringstream out;
     print_function(out, f, FlatNames(m, &f), 2);
-    CHECK(out.str() ==
-          "  function P.f\n"
-          "    input Real x[:];\n"
-          "    output Real y;\n"
-          "  protected\n"
-          "    Integer i;\n"
-          "  algorithm\n"
-          "    y := 0.0;\n"
-          "    for i in 1:size(x, 1) loop\n"
-          "      y := y + x[i];\n"
-          "    end for;\n"
-          "  end P.f;\n");
+    CHECK(out.str() == "  function P.f\n"
+                       "    input Real x[:];\n"
+                       "    output Real y;\n"
+                       "  protected\n"
+                       "    Integer i;\n"
+                       "  algorithm\n"
+                       "    y := 0.0;\n"
+                       "    for i in 1:size(x, 1) loop\n"
+                       "      y := y + x[i];\n"
+                       "    end for;\n"
+                       "  end P.f;\n");
 }

@@ -39,8 +39,8 @@ void check_same(const ExprPtr& e, const char* what) {
         REQUIRE(s);
         CHECK(array_shape(*s) == direct->dims);
         auto elems = array_elements(s);
-        REQUIRE(static_cast<std::int64_t>(elems.size()) == std::max<std::int64_t>(
-                                                              1, direct->element_count()));
+        REQUIRE(static_cast<std::int64_t>(elems.size()) ==
+                std::max<std::int64_t>(1, direct->element_count()));
         for (std::size_t k = 0; k < elems.size(); ++k) {
             REQUIRE(elems[k]);
             CHECK(elems[k]->kind != lbrm::flat::ExprKind::Array);

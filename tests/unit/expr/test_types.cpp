@@ -46,7 +46,8 @@ TEST_CASE("types of arithmetic: promotion, strings, booleans") {
     CHECK(r.type(bin(Op::And, var(2), var(2))) == "Boolean");
     CHECK(r.type(bin(Op::And, var(2), var(0))) ==
           "error S201: `and` needs Boolean operands, got `Boolean` and `Real`");
-    CHECK(r.type(unary(Op::Not, var(0))) == "error S201: `not` needs a Boolean operand, got `Real`");
+    CHECK(r.type(unary(Op::Not, var(0))) ==
+          "error S201: `not` needs a Boolean operand, got `Real`");
     CHECK(r.type(unary(Op::Neg, var(2))).starts_with("error S201"));
     CHECK(r.type(unary(Op::Neg, var(1))) == "Integer");
     CHECK(r.type(time_var()) == "Real");
@@ -105,12 +106,10 @@ TEST_CASE("types of if-expressions, arrays, ranges, subscripts") {
     CHECK(r.type(range(enumeration(0, 1), nullptr, enumeration(0, 2))) == "E[2]");
     CHECK(r.type(index(mr(2, 3), {I(1)})) == "Real[3]");
     CHECK(r.type(index(mr(2, 3), {colon(), I(1)})) == "Real[2]");
-    CHECK(r.type(index(mr(2, 3), {range(I(1), nullptr, I(2)), C(ints({1, 3}))})) ==
-          "Real[2, 2]");
+    CHECK(r.type(index(mr(2, 3), {range(I(1), nullptr, I(2)), C(ints({1, 3}))})) == "Real[2, 2]");
     CHECK(r.type(index(mr(2, 3), {I(3)})) == "error S223: index 3 is out of bounds for size 2");
     CHECK(r.type(index(vr(2), {var(0)})).starts_with("error S208: subscript must be"));
-    CHECK(r.type(index(vr(2), {I(1), I(1)})) ==
-          "error S208: too many subscripts: 2 for `Real[2]`");
+    CHECK(r.type(index(vr(2), {I(1), I(1)})) == "error S208: too many subscripts: 2 for `Real[2]`");
     CHECK(r.type(reduction(Builtin::ArrayCtor, vr(2), 0, {range(I(1), nullptr, I(3))})) ==
           "Real[3, 2]");
     CHECK(r.type(reduction(Builtin::Sum, iterator(0), 0, {range(I(1), nullptr, I(3))})) ==
@@ -127,7 +126,8 @@ TEST_CASE("types of builtins") {
     auto x = var(0), n = var(1), b = var(2), s = var(3), e = var(4);
     CHECK(r.type(fn(Builtin::Der, {x})) == "Real");
     CHECK(r.type(fn(Builtin::Der, {vr(3)})) == "Real[3]");
-    CHECK(r.type(fn(Builtin::Der, {n})) == "error S203: `der` needs a Real argument, got `Integer`");
+    CHECK(r.type(fn(Builtin::Der, {n})) ==
+          "error S203: `der` needs a Real argument, got `Integer`");
     CHECK(r.type(fn(Builtin::Pre, {n})) == "Integer");
     CHECK(r.type(fn(Builtin::Edge, {b})) == "Boolean");
     CHECK(r.type(fn(Builtin::Edge, {x})).starts_with("error S203"));
@@ -141,7 +141,8 @@ TEST_CASE("types of builtins") {
     CHECK(r.type(fn(Builtin::Homotopy, {x, n})) == "Real");
     CHECK(r.type(fn(Builtin::Delay, {x, R(0.1)})) == "Real");
     CHECK(r.type(fn(Builtin::Sin, {n})) == "Real");
-    CHECK(r.type(fn(Builtin::Sqrt, {s})) == "error S203: `sqrt` needs a numeric argument, got `String`");
+    CHECK(r.type(fn(Builtin::Sqrt, {s})) ==
+          "error S203: `sqrt` needs a numeric argument, got `String`");
     CHECK(r.type(fn(Builtin::Atan2, {x, n})) == "Real");
     CHECK(r.type(fn(Builtin::Abs, {n})) == "Integer");
     CHECK(r.type(fn(Builtin::Sign, {x})) == "Integer");
