@@ -155,7 +155,7 @@ void Library::Impl::report_read_error(const std::string& path, ReadError error) 
                                 path, limits.max_source_bytes));
         break;
     case ReadError::Unreadable:
-        diags.error("L004", {}, fmt::format("cannot read `{}`: permission denied or I/O error",
+        diags.error("L001", {}, fmt::format("cannot read `{}`: permission denied or I/O error",
                                             path));
         break;
     }

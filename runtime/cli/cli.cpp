@@ -137,20 +137,20 @@ int run_cli(const std::vector<std::string>& args, CommandContext& ctx) {
         return dispatch(args, ctx);
     } catch (const std::bad_alloc&) {
         try {
-            ctx.err << "error: out of memory [L090]\n";
+            ctx.err << "error: out of memory\n";
         } catch (...) {
         }
         return exit_internal;
     } catch (const std::exception& e) {
         try {
-            ctx.err << "error: internal error: " << e.what() << " [L091]\n"
+            ctx.err << "error: internal error: " << e.what() << "\n"
                     << "note: this is a bug in lbrm; please report it with the input\n";
         } catch (...) {
         }
         return exit_internal;
     } catch (...) {
         try {
-            ctx.err << "error: internal error: unknown exception [L091]\n";
+            ctx.err << "error: internal error: unknown exception\n";
         } catch (...) {
         }
         return exit_internal;

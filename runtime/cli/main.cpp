@@ -17,12 +17,12 @@ int main(int argc, char** argv) {
         int code = lbrm::cli::run_cli(args, ctx);
         std::cout.flush();
         if (!std::cout) {
-            std::fputs("error: cannot write the output [L092]\n", stderr);
+            std::fputs("error: cannot write the output\n", stderr);
             return lbrm::cli::exit_internal;
         }
         return code;
     } catch (...) {
-        std::fputs("error: internal error [L091]\n", stderr);
+        std::fputs("error: internal error\n", stderr);
         return lbrm::cli::exit_internal;
     }
 }
