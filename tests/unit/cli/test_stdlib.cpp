@@ -67,7 +67,9 @@ TEST_CASE("every stdlib class parses, and every non-partial model and block flat
         if (f.path.size() > 4 && f.path.substr(f.path.size() - 4) == ".lbr") ++lbr_files;
     CHECK(s.sources.size() - 1 == lbr_files);
     CHECK_MESSAGE(!s.diags.has_errors(), s.rendered());
-    for (const auto& [name, cls] : classes) {
+    for (const auto& entry : classes) {
+        const std::string& name = entry.first;  // not a structured binding: INFO captures it
+        const ast::ClassDefPtr& cls = entry.second;
         if (cls->partial) continue;
         if (cls->restriction != ast::Restriction::Model &&
             cls->restriction != ast::Restriction::Block)
