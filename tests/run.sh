@@ -69,9 +69,9 @@ else
 fi
 
 # ---------------------------------------------------------------------------------------------
-if [[ -x "$root/tests/fuzz/run.sh" ]]; then
+if [[ -f "$root/tests/fuzz/run.sh" ]]; then
     stage "fuzzing (60 s)"
-    if "$root/tests/fuzz/run.sh" 60; then
+    if sh "$root/tests/fuzz/run.sh" 60; then
         summary+=("fuzz: 60 s, no crash")
     else
         failed+=("fuzz")
