@@ -26,12 +26,17 @@ public:
     Library(const Library&) = delete;
     Library& operator=(const Library&) = delete;
 
-    /// An in-memory file (the embedded stdlib); `virtual_path` is what diagnostics print.
+    /// An in-memory file (the embedded stdlib); `virtual_path` is what diagnostics print. The
+    /// part after its first `/` places it in an in-memory folder named by the part before
+    /// (`stdlib/Lbrm/package.lbr` is `Lbrm/package.lbr` of folder `stdlib`), which behaves like
+    /// a folder on disk; a path without `/` is a file of top-level classes, like add_file.
     void add_embedded(std::string virtual_path, std::string text);
     /// A folder of top-level classes and package folders, read on demand.
     void add_directory(const std::string& dir);
     /// A file named by the user: parsed now; its classes are top-level or, with `within P;`,
     /// members of package P. Returns false (with a diagnostic) if unreadable or not parsable.
+    /// Its classes are found before the folders' classes of the same name (as a tool that loads
+    /// a file replaces what it had loaded).
     bool add_file(const std::string& path);
 
     /// Top-level class `name`, loading it on first use; null if there is none.

@@ -177,14 +177,17 @@ TEST_CASE("check and flatten of a small model") {
     Run f = run({"flatten", file});
     CHECK(f.code == exit_ok);
     CHECK(contains(f.out, "x"));
-    Run bad = run({"check", dir.write("bad.lbr", "model B\n  Real x;\nequation\n  x = y;\nend B;\n")});
+    std::string bad_file =
+        dir.write("bad.lbr", "model B\n  Real x;\nequation\n  x = y;\nend B;\n");
+    Run bad = run({"check", bad_file});
     CHECK(bad.code == exit_model);
     CHECK(contains(bad.err, "error:"));
 }
 
 TEST_CASE("the embedded stdlib is a library folder") {
     TempDir dir;
-    std::string file = dir.write("u.lbr", "model U\n  Lbrm.Units.Angle phi;\nequation\n  phi = 1;\nend U;\n");
+    std::string file =
+        dir.write("u.lbr", "model U\n  Lbrm.Units.Angle phi;\nequation\n  phi = 1;\nend U;\n");
     Run c = run({"check", file});
     CHECK(c.code == exit_ok);
     CHECK(c.err.empty());
