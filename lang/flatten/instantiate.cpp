@@ -535,8 +535,9 @@ bool Flattener::expand(Instance* node) {
         auto v = eval_structural(*ds.expr, ctx, "array dimension");
         if (!v) return fail();
         if (!v->is_scalar() || (v->type != flat::ScalarType::Integer)) {
-            if (v->is_scalar() && v->type == flat::ScalarType::Boolean) {
-                dims.push_back(2);
+            if (v->dims.size() == 1 && (v->type == flat::ScalarType::Boolean ||
+                                        v->type == flat::ScalarType::Enumeration)) {
+                dims.push_back(v->dims[0]);  // `Real x[Boolean]`, `Real x[E]`
                 continue;
             }
             diags.error("S030", ds.expr->span, "an array dimension must be an Integer scalar");

@@ -576,6 +576,21 @@ flat::ExprPtr Flattener::translate_ref(const ast::Expr& e, TranslateCtx& ctx) {
         if (!v) return nullptr;
         return apply_subscripts(expr::constant(*v, e.span), nullptr, pk.subscripts, ctx, e.span);
     }
+    if (cls && (cls->builtin == BuiltinType::Enumeration || cls->builtin == BuiltinType::Boolean ||
+                cls->builtin == BuiltinType::StateSelect ||
+                cls->builtin == BuiltinType::AssertionLevel)) {
+        // an enumeration or Boolean type as a range: all its values in order (11.2.2.2)
+        std::vector<flat::ExprPtr> all;
+        if (cls->builtin == BuiltinType::Boolean) {
+            all.push_back(expr::boolean(false, e.span));
+            all.push_back(expr::boolean(true, e.span));
+        } else {
+            std::int32_t et = enum_index(cls);
+            auto n = static_cast<std::int64_t>(model.enums[static_cast<std::size_t>(et)].literals.size());
+            for (std::int64_t i = 1; i <= n; ++i) all.push_back(expr::enumeration(et, i, e.span));
+        }
+        return expr::array(std::move(all), e.span);
+    }
     diags.error("S005", e.span,
                 fmt::format("`{}` is a class, not a variable", ref_text(ref, ref.parts.size())));
     return nullptr;

@@ -149,7 +149,32 @@ void ClassTree::add_entry(ClassNode* c, ElementEntry e) {
 
 const ElementEntry* ClassTree::find_member(ClassNode* c, std::string_view name) {
     if (!c) return nullptr;
-    elaborate(c);
+    if (c->elaborating && c->def) {
+        // a lookup into a class from inside its own elaboration (e.g. the base of a nested
+        // class's extends): its local classes are known already
+        if (const ElementEntry* e = c->find_local(name)) return e;
+        for (const auto& el : c->def->elements) {
+            if (el->kind != ast::ElementKind::Class || el->name.text != name || !el->class_def)
+                continue;
+            ElementEntry e;
+            e.name = el->name.text;
+            e.element = el.get();
+            e.scope = c;
+            e.is_class = true;
+            e.visibility = el->visibility;
+            e.class_def = el->class_def.get();
+            for (const auto& r : c->redeclares) {
+                if (r.first == e.name) {
+                    e.redeclared = r.second->redeclare;
+                    e.redeclare_env = r.second->env;
+                }
+            }
+            c->early.push_back(std::move(e));
+            return &c->early.back();
+        }
+        if (c->restriction != ast::Restriction::Package) return nullptr;
+    }
+    if (!c->elaborating) elaborate(c);
     if (const ElementEntry* e = c->find_local(name)) return e;
     if (c->def && c->restriction == ast::Restriction::Package) {
         auto fit = c->folder_members.find(std::string(name));

@@ -74,6 +74,7 @@ struct ClassNode {
     bool elaborated = false;
     bool elaborating = false;
     std::deque<ElementEntry> elements;
+    std::deque<ElementEntry> early;  ///< local classes looked up during elaboration
     std::unordered_map<std::string, std::size_t> name_to_element;
     /// Modifier of builtin attributes (`type T = Real(unit = "m")`) and short-class modifiers,
     /// applied to every instance of this class (innermost).
