@@ -94,6 +94,17 @@ struct nest {
     static bool match(ParseInput& in, ParseState& st);
 };
 
+/// Operand { Op Next }: a chain of left-associative binary operators, counting each operator
+/// against ParseLimits::max_expression_depth while the rest of the chain is parsed [P013].
+template <typename Operand, typename Op, typename Next>
+struct chain {
+    using rule_t = chain;
+    using subs_t = pg::type_list<Operand, Op, Next>;
+    template <pg::apply_mode A, pg::rewind_mode M, template <typename...> class Action,
+              template <typename...> class Control, typename ParseInput>
+    static bool match(ParseInput& in, ParseState& st);
+};
+
 /// Synchronization points for recover<>.
 enum class Sync { TopLevel, Element, Equation };
 
@@ -313,13 +324,12 @@ struct no_chained_power : not_at<pow_operator> {};
 struct factor : seq<primary, opt<pow_operator, must<pow_operand>, must<no_chained_power>>> {};
 /// term : factor { mul-operator factor }
 struct mul_operand : seq<factor> {};
-struct term : seq<factor, star<mul_operator, must<mul_operand>>> {};
+struct term : chain<factor, mul_operator, must<mul_operand>> {};
 /// arithmetic-expression : [ add-operator ] term { add-operator term }
 struct add_operand : seq<term> {};
 struct unary_operand : seq<term> {};
-struct arithmetic_expression
-    : seq<sor<seq<unary_operator, must<unary_operand>>, term>,
-          star<add_operator, must<add_operand>>> {};
+struct signed_term : sor<seq<unary_operator, must<unary_operand>>, term> {};
+struct arithmetic_expression : chain<signed_term, add_operator, must<add_operand>> {};
 /// relation : arithmetic-expression [ relational-operator arithmetic-expression ]
 struct relation_operand : seq<arithmetic_expression> {};
 struct no_chained_relation : not_at<relational_operator> {};
@@ -331,10 +341,10 @@ struct not_operand : seq<relation> {};
 struct logical_factor : sor<seq<not_operator, must<not_operand>>, relation> {};
 /// logical-term : logical-factor { and logical-factor }
 struct and_operand : seq<logical_factor> {};
-struct logical_term : seq<logical_factor, star<and_operator, must<and_operand>>> {};
+struct logical_term : chain<logical_factor, and_operator, must<and_operand>> {};
 /// logical-expression : logical-term { or logical-term }
 struct or_operand : seq<logical_term> {};
-struct logical_expression : seq<logical_term, star<or_operator, must<or_operand>>> {};
+struct logical_expression : chain<logical_term, or_operator, must<or_operand>> {};
 /// simple-expression : logical-expression [ ":" logical-expression [ ":" logical-expression ] ]
 struct range_operand : seq<logical_expression> {};
 struct simple_expression
@@ -738,6 +748,9 @@ template <typename Name>
 struct analyze_traits<Name, lbrm::syntax::grammar::implicit_class_end> : analyze_opt_traits<> {};
 template <typename Name, typename... R>
 struct analyze_traits<Name, lbrm::syntax::grammar::nest<R...>> : analyze_seq_traits<R...> {};
+template <typename Name, typename O, typename Op, typename N>
+struct analyze_traits<Name, lbrm::syntax::grammar::chain<O, Op, N>>
+    : analyze_traits<Name, typename seq<O, star<Op, N>>::rule_t> {};
 template <typename Name, lbrm::syntax::grammar::Sync S, typename R>
 struct analyze_traits<Name, lbrm::syntax::grammar::recover<S, R>> : analyze_seq_traits<R> {};
 }  // namespace tao::pegtl

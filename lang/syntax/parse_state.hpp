@@ -154,6 +154,7 @@ struct ParseState {
     std::vector<Value> values;
     std::vector<OpenClass> open_classes;
     std::size_t depth = 0;  ///< current nesting depth (see grammar::nest)
+    std::size_t expr_depth = 0;  ///< current expression tree depth (nest and chain)
 
     // The whitespace rule records the run it skipped, so a node's span can end at its last token
     // rather than after the whitespace and comments that follow it.

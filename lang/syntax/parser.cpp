@@ -186,6 +186,16 @@ bool UNSIGNED_NUMBER::match(ParseInput& in, ParseState& st) {
     return ws::match<pg::apply_mode::action, pg::rewind_mode::dontcare, pg::nothing, control>(in, st);
 }
 
+template <typename ParseInput>
+[[noreturn]] void expression_too_deep(ParseInput& in, ParseState& st) {
+    const std::uint32_t end = st.token_end(offset_of(in.current(), st));
+    detail::fail("P013", st.span(end > 0 ? end - 1 : 0, end),
+                 fmt::format("expression deeper than the limit of {} levels "
+                             "(max_expression_depth; a chain `a + b + ...` counts one level per "
+                             "operator)",
+                             st.limits.max_expression_depth));
+}
+
 template <typename... R>
 template <pg::apply_mode A, pg::rewind_mode M, template <typename...> class Action,
           template <typename...> class Control, typename ParseInput>
@@ -202,11 +212,36 @@ bool nest<R...>::match(ParseInput& in, ParseState& st) {
                      fmt::format("nesting deeper than the limit of {} levels (max_nesting)",
                                  st.limits.max_nesting));
     }
+    if (st.expr_depth >= st.limits.max_expression_depth) expression_too_deep(in, st);
     struct Guard {
-        std::size_t& depth;
-        ~Guard() { --depth; }
-    } guard{++st.depth};
+        ParseState& st;
+        ~Guard() {
+            --st.depth;
+            --st.expr_depth;
+        }
+    } guard{st};
+    ++st.depth;
+    ++st.expr_depth;
     return Control<seq<R...>>::template match<A, M, Action, Control>(in, st);
+}
+
+template <typename Operand, typename Op, typename Next>
+template <pg::apply_mode A, pg::rewind_mode M, template <typename...> class Action,
+          template <typename...> class Control, typename ParseInput>
+bool chain<Operand, Op, Next>::match(ParseInput& in, ParseState& st) {
+    if (!Control<Operand>::template match<A, M, Action, Control>(in, st)) return false;
+    struct Guard {
+        ParseState& st;
+        std::size_t added = 0;
+        ~Guard() { st.expr_depth -= added; }
+    } guard{st};
+    while (Control<Op>::template match<A, pg::rewind_mode::required, Action, Control>(in, st)) {
+        if (st.expr_depth >= st.limits.max_expression_depth) expression_too_deep(in, st);
+        ++st.expr_depth;
+        ++guard.added;
+        if (!Control<Next>::template match<A, M, Action, Control>(in, st)) return false;
+    }
+    return true;
 }
 
 namespace {
@@ -321,6 +356,7 @@ bool recover<S, R>::match(ParseInput& in, ParseState& st) {
     const std::size_t values = st.values.size();
     const std::size_t open = st.open_classes.size();
     const std::size_t depth = st.depth;
+    const std::size_t expr_depth = st.expr_depth;
     const char* start = in.current();
     try {
         return Control<R>::template match<A, M, Action, Control>(in, st);
@@ -329,6 +365,7 @@ bool recover<S, R>::match(ParseInput& in, ParseState& st) {
         st.truncate(values);
         st.open_classes.resize(open);
         st.depth = depth;
+        st.expr_depth = expr_depth;
         std::uint32_t to = 0;
         if (e.code == "P004" || e.code == "P005" || e.code == "P019") {
             to = static_cast<std::uint32_t>(st.text.size());  // the rest is inside the token

@@ -17,6 +17,10 @@ namespace lbrm::syntax {
 struct ParseLimits {
     std::size_t max_source_bytes = 64u << 20;  ///< 64 MiB
     std::size_t max_nesting = 200;             ///< parentheses, brackets, nested classes/branches
+    /// Depth of an expression tree: each bracket, call, if-expression and each operator of a
+    /// chain `a + b + c` (a left-leaning tree) counts one level. Bounds the recursion of every
+    /// later walk over the tree, including its destruction.
+    std::size_t max_expression_depth = 1000;
     std::size_t max_literal_bytes = 1u << 20;  ///< one string literal or number
     std::size_t max_identifier_bytes = 1024;
 };

@@ -74,3 +74,30 @@ TEST_CASE("the default nesting limit is reachable without exhausting the stack")
     for (std::size_t i = 0; i + 1 < limits.max_nesting; ++i) ifs += " else 2";
     CHECK(parse(ifs + "; end M;", limits)->diags->error_count() == 0);
 }
+
+TEST_CASE("expression depth: long operator chains are bounded") {
+    ParseLimits limits;
+    limits.max_expression_depth = 100;
+    auto chain = [](int terms, const char* op) {
+        std::string s = "x";
+        for (int i = 1; i < terms; ++i) s += std::string(" ") + op + " x";
+        return s;
+    };
+    CHECK(parse_expr(chain(101, "+"), limits)->diags->error_count() == 0);  // 100 operators
+    auto over = parse_expr(chain(102, "+"), limits);
+    CHECK(codes_of(*over) == "P013");
+    CHECK(over->rendered().find("max_expression_depth") != std::string::npos);
+    CHECK(codes_of(*parse_expr(chain(102, "*"), limits)) == "P013");
+    CHECK(codes_of(*parse_expr(chain(102, "and"), limits)) == "P013");
+    CHECK(codes_of(*parse_expr(chain(102, "or"), limits)) == "P013");
+    // brackets count too: 50 operators inside 50 calls
+    std::string nested;
+    for (int i = 0; i < 50; ++i) nested += "f(";
+    nested += chain(51, "-");
+    for (int i = 0; i < 50; ++i) nested += ")";
+    CHECK(parse_expr(nested, limits)->diags->error_count() == 0);
+    CHECK(codes_of(*parse_expr("f(" + nested + ")", limits)) == "P013");
+    // the default limit: a 1,000,000-term sum is one error, and nothing deep is built
+    std::string sum = "model M Real y = " + chain(1000000, "+") + "; end M;";
+    CHECK(codes_of(*parse(sum)) == "P013");
+}
