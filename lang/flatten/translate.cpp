@@ -553,11 +553,7 @@ flat::ExprPtr Flattener::translate_ref(const ast::Expr& e, TranslateCtx& ctx) {
                         fmt::format("unknown variable `{}` in `{}`", pk.name.text, cls->name));
             return nullptr;
         }
-        if (m->visibility == ast::Visibility::Protected) {
-            diags.error("S008", pk.name.span,
-                        fmt::format("`{}` is protected in `{}`", pk.name.text, cls->name));
-            return nullptr;
-        }
+        if (!tree.member_step_ok(cls, m, pk.name.span, true)) return nullptr;
         if (m->enum_index > 0) {
             if (k + 1 != ref.parts.size()) return nullptr;
             return expr::enumeration(enum_index(cls), m->enum_index, e.span);

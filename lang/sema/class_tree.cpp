@@ -628,9 +628,60 @@ void ClassTree::elaborate_long(ClassNode* c) {
     }
 }
 
+bool ClassTree::package_like(ClassNode* c) {
+    if (!c) return true;
+    if (c->restriction == ast::Restriction::Package || c->builtin != BuiltinType::None)
+        return true;
+    elaborate(c);
+    for (const auto& e : c->elements)
+        if (!e.is_class && e.element && e.element->prefix.variability != ast::Variability::Constant)
+            return false;
+    return true;
+}
+
+bool ClassTree::member_step_ok(ClassNode* cur, const ElementEntry* m, syntax::Span span,
+                               bool report) {
+    if (m->visibility == ast::Visibility::Protected) {
+        if (report)
+            diags_.error("S008", span,
+                         fmt::format("`{}` is protected in `{}`", m->name, cur->name));
+        return false;
+    }
+    if (m->enum_index > 0) return true;
+    bool encapsulated = m->is_class && ((m->class_def && m->class_def->encapsulated) ||
+                                        (m->cls && m->cls->is_encapsulated));
+    if (!encapsulated && !package_like(cur)) {
+        if (report)
+            diags_.error("S017", span,
+                         fmt::format("`{}` cannot be looked up inside `{}`: a {} that is not a "
+                                     "package gives access to encapsulated elements only (5.3.2)",
+                                     m->name, cur->name, "class"));
+        return false;
+    }
+    return true;
+}
+
 const ElementEntry* ClassTree::lookup_import(ClassNode* c, std::string_view name,
                                              ClassNode** cls_out) {
     if (!c->def) return nullptr;
+    // two imports making the same name visible conflict (13.2.1)
+    {
+        int count = 0;
+        for (const auto& elp : c->def->elements) {
+            const ast::Element& el = *elp;
+            if (el.kind != ast::ElementKind::Import || el.type.parts.empty()) continue;
+            if (el.import_kind == ast::ImportKind::Renaming) count += el.name.text == name;
+            else if (el.import_kind == ast::ImportKind::Qualified)
+                count += el.type.parts.back().name.text == name;
+            else if (el.import_kind == ast::ImportKind::Single)
+                for (const auto& n : el.import_names) count += n.text == name;
+        }
+        if (count > 1) {
+            diags_.error("S016", c->def->name.span,
+                         fmt::format("conflicting imports of `{}` in `{}`", name, c->name));
+            return nullptr;
+        }
+    }
     for (const auto& elp : c->def->elements) {
         const ast::Element& el = *elp;
         if (el.kind != ast::ElementKind::Import) continue;
@@ -644,11 +695,21 @@ const ElementEntry* ClassTree::lookup_import(ClassNode* c, std::string_view name
                     const ElementEntry* m = find_member(cur, p);
                     if (!m) return nullptr;
                     if (!m->is_class) return nullptr;
+                    if (!member_step_ok(cur, m, el.type.parts[i].name.span, true)) return nullptr;
                     cur = class_of(*m, cur);
                 }
                 if (!cur) return nullptr;
             }
             return cur;
+        };
+        auto must_be_package = [&](ClassNode* pkg) {
+            if (pkg && pkg->restriction != ast::Restriction::Package) {
+                diags_.error("S016", el.type.span,
+                             fmt::format("cannot import from `{}`: it is not a package",
+                                         pkg->name));
+                return false;
+            }
+            return true;
         };
         const auto& parts = el.type.parts;
         if (parts.empty()) continue;
@@ -668,11 +729,17 @@ const ElementEntry* ClassTree::lookup_import(ClassNode* c, std::string_view name
                 return nullptr;
             }
             ClassNode* pkg = resolve_path(parts.size() - 1);
+            if (!must_be_package(pkg)) return nullptr;
             const ElementEntry* m = pkg ? find_member(pkg, parts.back().name.text) : nullptr;
             if (!m) {
                 diags_.error("S016", el.type.span,
                              fmt::format("imported element `{}` not found",
                                          parts.back().name.text));
+                return nullptr;
+            }
+            if (m->visibility == ast::Visibility::Protected) {
+                diags_.error("S008", el.type.span,
+                             fmt::format("cannot import protected element `{}`", m->name));
                 return nullptr;
             }
             if (m->is_class) *cls_out = class_of(*m, pkg);
@@ -684,7 +751,13 @@ const ElementEntry* ClassTree::lookup_import(ClassNode* c, std::string_view name
                 if (n.text == name) listed = true;
             if (!listed) break;
             ClassNode* pkg = resolve_path(parts.size());
+            if (!must_be_package(pkg)) return nullptr;
             const ElementEntry* m = pkg ? find_member(pkg, name) : nullptr;
+            if (m && m->visibility == ast::Visibility::Protected) {
+                diags_.error("S008", el.type.span,
+                             fmt::format("cannot import protected element `{}`", m->name));
+                return nullptr;
+            }
             if (!m) {
                 diags_.error("S016", el.type.span,
                              fmt::format("imported element `{}` not found", name));
@@ -699,6 +772,7 @@ const ElementEntry* ClassTree::lookup_import(ClassNode* c, std::string_view name
                 diags_.error("S016", el.type.span, "imported package not found");
                 break;
             }
+            if (!must_be_package(pkg)) return nullptr;
             const ElementEntry* m = find_member(pkg, name);
             if (m && m->visibility == ast::Visibility::Public) {
                 if (m->is_class) *cls_out = class_of(*m, pkg);
@@ -857,12 +931,7 @@ ClassNode* ClassTree::lookup_class(ClassNode* start, const ast::TypeName& name, 
                              fmt::format("`{}` is a component, not a class", part.text));
             return nullptr;
         }
-        if (m->visibility == ast::Visibility::Protected) {
-            if (report)
-                diags_.error("S008", part.span,
-                             fmt::format("class `{}` is protected in `{}`", part.text, cur->name));
-            return nullptr;
-        }
+        if (!member_step_ok(cur, m, part.span, report)) return nullptr;
         cur = class_of(*m, cur);
         if (!cur) return nullptr;
     }

@@ -142,6 +142,12 @@ public:
     void report_unknown(const char* code, const char* what, const ast::Name& name,
                         ClassNode* scope, bool classes);
 
+    /// A package, or a class holding only classes and constants (5.3.2).
+    bool package_like(ClassNode* c);
+    /// Checks one step `cur.m` of a composite name: protected, and the encapsulation rule of
+    /// non-package classes (5.3.2).
+    bool member_step_ok(ClassNode* cur, const ElementEntry* m, syntax::Span span, bool report);
+
     library::Library& lib() { return lib_; }
     syntax::Diagnostics& diags() { return diags_; }
     std::size_t max_depth = 100;
