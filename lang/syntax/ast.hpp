@@ -119,7 +119,7 @@ struct ModArg {
         Modify,       ///< [each] [final] a.b.c(mod) = e "desc"
         Redeclare,    ///< redeclare [each] [final] element
         Replaceable,  ///< [each] [final] replaceable element  (element-replaceable in a mod)
-        Break,        ///< `break name` or `break connect(a, b)` in an extends (inheritance-modification)
+        Break,        ///< `break name` or `break connect(a, b)` (inheritance-modification)
     };
     Kind kind = Kind::Modify;
     bool each = false;
@@ -128,7 +128,7 @@ struct ModArg {
     ModificationPtr mod;     ///< Modify: may be null (`a.b` alone is legal only in annotations)
     std::string description;
     ElementPtr element;      ///< Redeclare/Replaceable: a component clause or short class definition
-    std::vector<ExprPtr> break_connect;  ///< Break of a connection: the two references (else path)
+    std::vector<ExprPtr> break_connect;  ///< Break of a connect: its two references
     Span span;
 };
 

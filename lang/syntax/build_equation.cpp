@@ -6,16 +6,16 @@ namespace lbrm::syntax::detail {
 namespace {
 
 template <typename Out, typename Branch, typename List>
-void collect_branches(Children& c, Out& out) {
+void collect_branches(Children &c, Out &out) {
     // condition, list, condition, list, ..., [Else, list]
     ast::ExprPtr pending;
     bool else_next = false;
     for (std::size_t i = 0; i < c.size(); ++i) {
-        if (ast::ExprPtr* e = c.get<ast::ExprPtr>(i)) {
+        if (ast::ExprPtr *e = c.get<ast::ExprPtr>(i)) {
             pending = std::move(*e);
-        } else if (Flag* f = c.get<Flag>(i); f && f->kw == Kw::Else) {
+        } else if (Flag *f = c.get<Flag>(i); f && f->kw == Kw::Else) {
             else_next = true;
-        } else if (List* l = c.get<List>(i)) {
+        } else if (List *l = c.get<List>(i)) {
             Branch b;
             b.condition = else_next ? nullptr : std::move(pending);
             b.body = std::move(l->list);
@@ -25,27 +25,27 @@ void collect_branches(Children& c, Out& out) {
     }
 }
 
-}  // namespace
+} // namespace
 
-void build_equation_list(ParseState& st, std::size_t mark, Span) {
+void build_equation_list(ParseState &st, std::size_t mark, Span) {
     Children c{st, mark};
     EquationList l;
     for (std::size_t i = 0; i < c.size(); ++i)
-        if (ast::Equation* e = c.get<ast::Equation>(i)) l.list.push_back(std::move(*e));
+        if (ast::Equation *e = c.get<ast::Equation>(i)) l.list.push_back(std::move(*e));
     st.truncate(mark);
     st.push(std::move(l));
 }
 
-void build_statement_list(ParseState& st, std::size_t mark, Span) {
+void build_statement_list(ParseState &st, std::size_t mark, Span) {
     Children c{st, mark};
     StatementList l;
     for (std::size_t i = 0; i < c.size(); ++i)
-        if (ast::Statement* s = c.get<ast::Statement>(i)) l.list.push_back(std::move(*s));
+        if (ast::Statement *s = c.get<ast::Statement>(i)) l.list.push_back(std::move(*s));
     st.truncate(mark);
     st.push(std::move(l));
 }
 
-void build_if_equation(ParseState& st, std::size_t mark, Span span) {
+void build_if_equation(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     ast::Equation eq;
     eq.kind = ast::EquationKind::If;
@@ -55,7 +55,7 @@ void build_if_equation(ParseState& st, std::size_t mark, Span span) {
     st.push(std::move(eq));
 }
 
-void build_when_equation(ParseState& st, std::size_t mark, Span span) {
+void build_when_equation(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     ast::Equation eq;
     eq.kind = ast::EquationKind::When;
@@ -65,24 +65,24 @@ void build_when_equation(ParseState& st, std::size_t mark, Span span) {
     st.push(std::move(eq));
 }
 
-void build_for_equation(ParseState& st, std::size_t mark, Span span) {
+void build_for_equation(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     ast::Equation eq;
     eq.kind = ast::EquationKind::For;
     eq.span = span;
-    if (ForIndices* f = c.first<ForIndices>()) eq.iterators = std::move(f->list);
-    if (EquationList* l = c.first<EquationList>()) eq.body = std::move(l->list);
+    if (ForIndices *f = c.first<ForIndices>()) eq.iterators = std::move(f->list);
+    if (EquationList *l = c.first<EquationList>()) eq.body = std::move(l->list);
     st.truncate(mark);
     st.push(std::move(eq));
 }
 
-void build_connect_equation(ParseState& st, std::size_t mark, Span span) {
+void build_connect_equation(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     ast::Equation eq;
     eq.kind = ast::EquationKind::Connect;
     eq.span = span;
     for (std::size_t i = 0; i < c.size(); ++i) {
-        if (ast::ComponentRef* r = c.get<ast::ComponentRef>(i)) {
+        if (ast::ComponentRef *r = c.get<ast::ComponentRef>(i)) {
             ast::Expr e;
             e.kind = ast::ExprKind::Ref;
             e.span = r->span;
@@ -95,14 +95,14 @@ void build_connect_equation(ParseState& st, std::size_t mark, Span span) {
 }
 
 // simple-expression "=" expression | component-reference function-call-args
-void build_simple_equation(ParseState& st, std::size_t mark, Span span) {
+void build_simple_equation(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     ast::Equation eq;
     eq.span = span;
-    ast::ExprPtr* lhs = c.get<ast::ExprPtr>(0);
+    ast::ExprPtr *lhs = c.get<ast::ExprPtr>(0);
     eq.lhs = lhs ? std::move(*lhs) : nullptr;
     if (c.size() > 1) {
-        if (ast::ExprPtr* rhs = c.get<ast::ExprPtr>(1)) eq.rhs = std::move(*rhs);
+        if (ast::ExprPtr *rhs = c.get<ast::ExprPtr>(1)) eq.rhs = std::move(*rhs);
         eq.kind = ast::EquationKind::Equal;
     } else if (eq.lhs && eq.lhs->kind == ast::ExprKind::Call) {
         eq.kind = ast::EquationKind::Call;
@@ -114,12 +114,12 @@ void build_simple_equation(ParseState& st, std::size_t mark, Span span) {
     st.push(std::move(eq));
 }
 
-void build_some_equation(ParseState& st, std::size_t mark, Span span) {
+void build_some_equation(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
-    ast::Equation* eq = c.first<ast::Equation>();
+    ast::Equation *eq = c.first<ast::Equation>();
     ast::Equation out = eq ? std::move(*eq) : ast::Equation{};
     out.span = span;
-    if (Description* d = c.first<Description>()) {
+    if (Description *d = c.first<Description>()) {
         out.description = std::move(d->text);
         out.annotation = std::move(d->annotation);
     }
@@ -127,7 +127,7 @@ void build_some_equation(ParseState& st, std::size_t mark, Span span) {
     st.push(std::move(out));
 }
 
-void build_if_statement(ParseState& st, std::size_t mark, Span span) {
+void build_if_statement(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     ast::Statement s;
     s.kind = ast::StatementKind::If;
@@ -137,7 +137,7 @@ void build_if_statement(ParseState& st, std::size_t mark, Span span) {
     st.push(std::move(s));
 }
 
-void build_when_statement(ParseState& st, std::size_t mark, Span span) {
+void build_when_statement(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     ast::Statement s;
     s.kind = ast::StatementKind::When;
@@ -147,41 +147,41 @@ void build_when_statement(ParseState& st, std::size_t mark, Span span) {
     st.push(std::move(s));
 }
 
-void build_for_statement(ParseState& st, std::size_t mark, Span span) {
+void build_for_statement(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     ast::Statement s;
     s.kind = ast::StatementKind::For;
     s.span = span;
-    if (ForIndices* f = c.first<ForIndices>()) s.iterators = std::move(f->list);
-    if (StatementList* l = c.first<StatementList>()) s.body = std::move(l->list);
+    if (ForIndices *f = c.first<ForIndices>()) s.iterators = std::move(f->list);
+    if (StatementList *l = c.first<StatementList>()) s.body = std::move(l->list);
     st.truncate(mark);
     st.push(std::move(s));
 }
 
-void build_while_statement(ParseState& st, std::size_t mark, Span span) {
+void build_while_statement(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     ast::Statement s;
     s.kind = ast::StatementKind::While;
     s.span = span;
-    if (ast::ExprPtr* e = c.first<ast::ExprPtr>()) s.condition = std::move(*e);
-    if (StatementList* l = c.first<StatementList>()) s.body = std::move(l->list);
+    if (ast::ExprPtr *e = c.first<ast::ExprPtr>()) s.condition = std::move(*e);
+    if (StatementList *l = c.first<StatementList>()) s.body = std::move(l->list);
     st.truncate(mark);
     st.push(std::move(s));
 }
 
 // component-reference ( ":=" expression | function-call-args )
-void build_assignment_statement(ParseState& st, std::size_t mark, Span span) {
+void build_assignment_statement(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     ast::Statement s;
     s.span = span;
-    ast::ComponentRef* r = c.first<ast::ComponentRef>();
+    ast::ComponentRef *r = c.first<ast::ComponentRef>();
     ast::Expr ref;
     ref.kind = ast::ExprKind::Ref;
     if (r) {
         ref.span = r->span;
         ref.ref = std::move(*r);
     }
-    if (Args* a = c.first<Args>()) {
+    if (Args *a = c.first<Args>()) {
         s.kind = ast::StatementKind::Call;
         ref.kind = ast::ExprKind::Call;
         ref.span = Span::cover(ref.span, a->span);
@@ -192,22 +192,22 @@ void build_assignment_statement(ParseState& st, std::size_t mark, Span span) {
     } else {
         s.kind = ast::StatementKind::Assign;
         s.lhs = make_expr(std::move(ref));
-        if (ast::ExprPtr* e = c.first<ast::ExprPtr>()) s.rhs = std::move(*e);
+        if (ast::ExprPtr *e = c.first<ast::ExprPtr>()) s.rhs = std::move(*e);
     }
     st.truncate(mark);
     st.push(std::move(s));
 }
 
 // "(" output-expression-list ")" ":=" component-reference function-call-args
-void build_tuple_assignment_statement(ParseState& st, std::size_t mark, Span span) {
+void build_tuple_assignment_statement(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     ast::Statement s;
     s.kind = ast::StatementKind::Assign;
     s.span = span;
-    if (ast::ExprPtr* e = c.first<ast::ExprPtr>()) {
+    if (ast::ExprPtr *e = c.first<ast::ExprPtr>()) {
         if (*e && (*e)->kind == ast::ExprKind::Tuple) {
             s.lhs = std::move(*e);
-        } else {  // `(a) := f(x)`: a one-element output list
+        } else { // `(a) := f(x)`: a one-element output list
             ast::Expr t;
             t.kind = ast::ExprKind::Tuple;
             t.span = *e ? (*e)->span : span;
@@ -217,11 +217,11 @@ void build_tuple_assignment_statement(ParseState& st, std::size_t mark, Span spa
     }
     ast::Expr call;
     call.kind = ast::ExprKind::Call;
-    if (ast::ComponentRef* r = c.first<ast::ComponentRef>()) {
+    if (ast::ComponentRef *r = c.first<ast::ComponentRef>()) {
         call.span = r->span;
         call.ref = std::move(*r);
     }
-    if (Args* a = c.first<Args>()) {
+    if (Args *a = c.first<Args>()) {
         call.span = Span::cover(call.span, a->span);
         call.args = std::move(a->args);
         call.named = std::move(a->named);
@@ -232,7 +232,7 @@ void build_tuple_assignment_statement(ParseState& st, std::size_t mark, Span spa
     st.push(std::move(s));
 }
 
-void build_break_statement(ParseState& st, std::size_t mark, Span span) {
+void build_break_statement(ParseState &st, std::size_t mark, Span span) {
     ast::Statement s;
     s.kind = ast::StatementKind::Break;
     s.span = span;
@@ -240,7 +240,7 @@ void build_break_statement(ParseState& st, std::size_t mark, Span span) {
     st.push(std::move(s));
 }
 
-void build_return_statement(ParseState& st, std::size_t mark, Span span) {
+void build_return_statement(ParseState &st, std::size_t mark, Span span) {
     ast::Statement s;
     s.kind = ast::StatementKind::Return;
     s.span = span;
@@ -248,12 +248,12 @@ void build_return_statement(ParseState& st, std::size_t mark, Span span) {
     st.push(std::move(s));
 }
 
-void build_statement(ParseState& st, std::size_t mark, Span span) {
+void build_statement(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
-    ast::Statement* s = c.first<ast::Statement>();
+    ast::Statement *s = c.first<ast::Statement>();
     ast::Statement out = s ? std::move(*s) : ast::Statement{};
     out.span = span;
-    if (Description* d = c.first<Description>()) {
+    if (Description *d = c.first<Description>()) {
         out.description = std::move(d->text);
         out.annotation = std::move(d->annotation);
     }
@@ -261,24 +261,24 @@ void build_statement(ParseState& st, std::size_t mark, Span span) {
     st.push(std::move(out));
 }
 
-void build_equation_section(ParseState& st, std::size_t mark, Span span) {
+void build_equation_section(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     ast::EquationSection sec;
     sec.span = span;
     sec.initial = c.has_flag(Kw::Initial);
-    if (EquationList* l = c.first<EquationList>()) sec.equations = std::move(l->list);
+    if (EquationList *l = c.first<EquationList>()) sec.equations = std::move(l->list);
     st.truncate(mark);
     st.push(std::move(sec));
 }
 
-void build_algorithm_section(ParseState& st, std::size_t mark, Span span) {
+void build_algorithm_section(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     ast::AlgorithmSection sec;
     sec.span = span;
     sec.initial = c.has_flag(Kw::Initial);
-    if (StatementList* l = c.first<StatementList>()) sec.statements = std::move(l->list);
+    if (StatementList *l = c.first<StatementList>()) sec.statements = std::move(l->list);
     st.truncate(mark);
     st.push(std::move(sec));
 }
 
-}  // namespace lbrm::syntax::detail
+} // namespace lbrm::syntax::detail

@@ -3,43 +3,43 @@
 
 namespace lbrm::syntax::detail {
 
-void build_description_string(ParseState& st, std::size_t mark, Span span) {
+void build_description_string(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     StrTok s;
     s.span = span;
     for (std::size_t i = 0; i < c.size(); ++i)
-        if (StrTok* part = c.get<StrTok>(i)) s.text += part->text;
+        if (StrTok *part = c.get<StrTok>(i)) s.text += part->text;
     st.truncate(mark);
     st.push(std::move(s));
 }
 
-void build_description(ParseState& st, std::size_t mark, Span) {
+void build_description(ParseState &st, std::size_t mark, Span) {
     Children c{st, mark};
     Description d;
-    if (StrTok* s = c.first<StrTok>()) d.text = std::move(s->text);
-    if (Annotation* a = c.first<Annotation>()) d.annotation = std::move(a->mod);
+    if (StrTok *s = c.first<StrTok>()) d.text = std::move(s->text);
+    if (Annotation *a = c.first<Annotation>()) d.annotation = std::move(a->mod);
     st.truncate(mark);
     st.push(std::move(d));
 }
 
-void build_break_value(ParseState& st, std::size_t mark, Span span) {
+void build_break_value(ParseState &st, std::size_t mark, Span span) {
     st.truncate(mark);
     st.push(Flag{Kw::Break, span});
 }
 
 // modification : class-modification [ "=" modification-expression ]
 //              | "=" modification-expression | ":=" modification-expression
-void build_modification(ParseState& st, std::size_t mark, Span span) {
+void build_modification(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     auto m = std::make_shared<ast::Modification>();
     m->span = span;
     for (std::size_t i = 0; i < c.size(); ++i) {
-        if (ClassMod* cm = c.get<ClassMod>(i)) {
+        if (ClassMod *cm = c.get<ClassMod>(i)) {
             m->args = std::move(cm->args);
             m->has_args = true;
-        } else if (ast::ExprPtr* e = c.get<ast::ExprPtr>(i)) {
+        } else if (ast::ExprPtr *e = c.get<ast::ExprPtr>(i)) {
             m->binding = std::move(*e);
-        } else if (Flag* f = c.get<Flag>(i)) {
+        } else if (Flag *f = c.get<Flag>(i)) {
             if (f->kw == Kw::Break) m->binding_is_break = true;
             if (f->kw == Kw::Assign) m->binding_is_assign = true;
         }
@@ -50,16 +50,16 @@ void build_modification(ParseState& st, std::size_t mark, Span span) {
 
 // component-declaration : declaration [ condition-attribute ] description
 // declaration : IDENT [ array-subscripts ] [ modification ]
-void build_component_declaration(ParseState& st, std::size_t mark, Span span) {
+void build_component_declaration(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     Declaration d;
     d.span = span;
     for (std::size_t i = 0; i < c.size(); ++i) {
-        if (ast::Name* n = c.get<ast::Name>(i)) d.name = std::move(*n);
-        if (Subscripts* s = c.get<Subscripts>(i)) d.dims = std::move(s->list);
-        if (ast::ModificationPtr* m = c.get<ast::ModificationPtr>(i)) d.mod = std::move(*m);
-        if (ast::ExprPtr* e = c.get<ast::ExprPtr>(i)) d.condition = std::move(*e);
-        if (Description* desc = c.get<Description>(i)) d.description = std::move(*desc);
+        if (ast::Name *n = c.get<ast::Name>(i)) d.name = std::move(*n);
+        if (Subscripts *s = c.get<Subscripts>(i)) d.dims = std::move(s->list);
+        if (ast::ModificationPtr *m = c.get<ast::ModificationPtr>(i)) d.mod = std::move(*m);
+        if (ast::ExprPtr *e = c.get<ast::ExprPtr>(i)) d.condition = std::move(*e);
+        if (Description *desc = c.get<Description>(i)) d.description = std::move(*desc);
     }
     st.truncate(mark);
     st.push(std::move(d));
@@ -67,14 +67,14 @@ void build_component_declaration(ParseState& st, std::size_t mark, Span span) {
 
 // component-clause : type-prefix type-specifier [ array-subscripts ] component-list
 // One Element per declared name; they share the type and the prefixes.
-void build_component_clause(ParseState& st, std::size_t mark, Span span) {
+void build_component_clause(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     ast::TypePrefix prefix;
     ast::TypeName type;
     std::vector<ast::ExprPtr> type_dims;
     Elements out;
     for (std::size_t i = 0; i < c.size(); ++i) {
-        if (Flag* f = c.get<Flag>(i)) {
+        if (Flag *f = c.get<Flag>(i)) {
             switch (f->kw) {
             case Kw::Flow: prefix.connector = ast::ConnectorKind::Flow; break;
             case Kw::Stream: prefix.connector = ast::ConnectorKind::Stream; break;
@@ -85,11 +85,11 @@ void build_component_clause(ParseState& st, std::size_t mark, Span span) {
             case Kw::Output: prefix.causality = ast::Causality::Output; break;
             default: break;
             }
-        } else if (ast::ComponentRef* r = c.get<ast::ComponentRef>(i)) {
+        } else if (ast::ComponentRef *r = c.get<ast::ComponentRef>(i)) {
             type = std::move(*r);
-        } else if (Subscripts* s = c.get<Subscripts>(i)) {
+        } else if (Subscripts *s = c.get<Subscripts>(i)) {
             type_dims = std::move(s->list);
-        } else if (Declaration* d = c.get<Declaration>(i)) {
+        } else if (Declaration *d = c.get<Declaration>(i)) {
             auto e = std::make_shared<ast::Element>();
             e->kind = ast::ElementKind::Component;
             // the first element's span starts at the type, the others' at their names
@@ -113,9 +113,9 @@ void build_component_clause(ParseState& st, std::size_t mark, Span span) {
 namespace {
 
 /// The element a redeclaration or replaceable in a modification stands for.
-MutElement element_of(Children& c) {
-    if (Elements* es = c.first<Elements>(); es && !es->list.empty()) return es->list.front();
-    if (ClassDefV* cd = c.first<ClassDefV>(); cd && cd->def) {
+MutElement element_of(Children &c) {
+    if (Elements *es = c.first<Elements>(); es && !es->list.empty()) return es->list.front();
+    if (ClassDefV *cd = c.first<ClassDefV>(); cd && cd->def) {
         auto e = std::make_shared<ast::Element>();
         e->kind = ast::ElementKind::Class;
         e->span = cd->def->span;
@@ -126,17 +126,17 @@ MutElement element_of(Children& c) {
     return nullptr;
 }
 
-}  // namespace
+} // namespace
 
 // element-replaceable : replaceable ( short-class-definition | component-clause1 )
 //                       [ constraining-clause ]
-void build_element_replaceable(ParseState& st, std::size_t mark, Span span) {
+void build_element_replaceable(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     MutElement e = element_of(c);
     if (!e) e = std::make_shared<ast::Element>();
     e->replaceable = true;
     e->span = span;
-    if (ast::ConstrainingClause* cc = c.first<ast::ConstrainingClause>())
+    if (ast::ConstrainingClause *cc = c.first<ast::ConstrainingClause>())
         e->constrainedby = std::move(*cc);
     st.truncate(mark);
     st.push(Elements{{std::move(e)}});
@@ -145,7 +145,7 @@ void build_element_replaceable(ParseState& st, std::size_t mark, Span span) {
 // element-modification-or-replaceable : [ each ] [ final ]
 //                                       ( element-modification | element-replaceable )
 // element-modification : name [ modification ] description-string
-void build_element_modification_or_replaceable(ParseState& st, std::size_t mark, Span span) {
+void build_element_modification_or_replaceable(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     ast::ModArg a;
     a.span = span;
@@ -156,9 +156,9 @@ void build_element_modification_or_replaceable(ParseState& st, std::size_t mark,
         a.element = std::move(e);
     } else {
         for (std::size_t i = 0; i < c.size(); ++i) {
-            if (ast::Name* n = c.get<ast::Name>(i)) a.path.push_back(std::move(*n));
-            if (ast::ModificationPtr* m = c.get<ast::ModificationPtr>(i)) a.mod = std::move(*m);
-            if (StrTok* s = c.get<StrTok>(i)) a.description = std::move(s->text);
+            if (ast::Name *n = c.get<ast::Name>(i)) a.path.push_back(std::move(*n));
+            if (ast::ModificationPtr *m = c.get<ast::ModificationPtr>(i)) a.mod = std::move(*m);
+            if (StrTok *s = c.get<StrTok>(i)) a.description = std::move(s->text);
         }
     }
     st.truncate(mark);
@@ -167,7 +167,7 @@ void build_element_modification_or_replaceable(ParseState& st, std::size_t mark,
 
 // element-redeclaration : redeclare [ each ] [ final ]
 //                         ( short-class-definition | component-clause1 | element-replaceable )
-void build_element_redeclaration(ParseState& st, std::size_t mark, Span span) {
+void build_element_redeclaration(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     ast::ModArg a;
     a.kind = ast::ModArg::Kind::Redeclare;
@@ -183,34 +183,34 @@ void build_element_redeclaration(ParseState& st, std::size_t mark, Span span) {
     st.push(std::move(a));
 }
 
-void build_class_modification(ParseState& st, std::size_t mark, Span span) {
+void build_class_modification(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     ClassMod m;
     m.span = span;
     for (std::size_t i = 0; i < c.size(); ++i)
-        if (ast::ModArg* a = c.get<ast::ModArg>(i)) m.args.push_back(std::move(*a));
+        if (ast::ModArg *a = c.get<ast::ModArg>(i)) m.args.push_back(std::move(*a));
     st.truncate(mark);
     st.push(std::move(m));
 }
 
-void build_annotation_clause(ParseState& st, std::size_t mark, Span span) {
+void build_annotation_clause(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     auto m = std::make_shared<ast::Modification>();
     m->span = span;
     m->has_args = true;
-    if (ClassMod* cm = c.first<ClassMod>()) m->args = std::move(cm->args);
+    if (ClassMod *cm = c.first<ClassMod>()) m->args = std::move(cm->args);
     st.truncate(mark);
     st.push(Annotation{std::move(m)});
 }
 
 // inheritance-modification : break ( connect-equation | IDENT )
-void build_inheritance_modification(ParseState& st, std::size_t mark, Span span) {
+void build_inheritance_modification(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     ast::ModArg a;
     a.kind = ast::ModArg::Kind::Break;
     a.span = span;
-    if (ast::Name* n = c.first<ast::Name>()) a.path.push_back(std::move(*n));
-    if (ast::Equation* eq = c.first<ast::Equation>()) {
+    if (ast::Name *n = c.first<ast::Name>()) a.path.push_back(std::move(*n));
+    if (ast::Equation *eq = c.first<ast::Equation>()) {
         a.break_connect.push_back(eq->lhs);
         a.break_connect.push_back(eq->rhs);
     }
@@ -219,12 +219,12 @@ void build_inheritance_modification(ParseState& st, std::size_t mark, Span span)
 }
 
 // constraining-clause : constrainedby type-specifier [ class-modification ]
-void build_constraining_clause(ParseState& st, std::size_t mark, Span span) {
+void build_constraining_clause(ParseState &st, std::size_t mark, Span span) {
     Children c{st, mark};
     ast::ConstrainingClause cc;
     cc.span = span;
-    if (ast::ComponentRef* r = c.first<ast::ComponentRef>()) cc.type = std::move(*r);
-    if (ClassMod* cm = c.first<ClassMod>()) {
+    if (ast::ComponentRef *r = c.first<ast::ComponentRef>()) cc.type = std::move(*r);
+    if (ClassMod *cm = c.first<ClassMod>()) {
         auto m = std::make_shared<ast::Modification>();
         m->span = cm->span;
         m->has_args = true;
@@ -235,4 +235,4 @@ void build_constraining_clause(ParseState& st, std::size_t mark, Span span) {
     st.push(std::move(cc));
 }
 
-}  // namespace lbrm::syntax::detail
+} // namespace lbrm::syntax::detail

@@ -162,6 +162,8 @@ struct Children {
     }
 };
 
-inline ast::ExprPtr make_expr(ast::Expr&& e) { return std::make_shared<const ast::Expr>(std::move(e)); }
+inline ast::ExprPtr make_expr(ast::Expr&& e) {
+    return std::make_shared<const ast::Expr>(std::move(e));
+}
 
 }  // namespace lbrm::syntax::detail

@@ -41,9 +41,11 @@ LBRM_MESSAGE(rbracket_matrix, "expected `,`, `;` or `]` in the matrix");
 LBRM_MESSAGE(rbrace_array, "expected `,` or `}` in the array");
 LBRM_MESSAGE(pow_operand, "expected an operand after `^` (write `x^(-1)` for a negative power)");
 LBRM_MESSAGE(no_chained_power, "`^` is not associative: write `(a^b)^c` or `a^(b^c)`");
-LBRM_MESSAGE(mul_operand, "expected an operand after the operator (write `a*(-b)` for a negative factor)");
+LBRM_MESSAGE(mul_operand,
+             "expected an operand after the operator (write `a*(-b)` for a negative factor)");
 LBRM_MESSAGE(unary_operand, "expected an operand after the sign");
-LBRM_MESSAGE(add_operand, "expected an operand after the operator (write `a + (-b)` for a negative term)");
+LBRM_MESSAGE(add_operand,
+             "expected an operand after the operator (write `a + (-b)` for a negative term)");
 LBRM_MESSAGE(relation_operand, "expected an operand after the relational operator");
 LBRM_MESSAGE(no_chained_relation, "relational operators do not chain: write `a < b and b < c`");
 LBRM_MESSAGE(not_operand, "expected an operand after `not`");
@@ -61,7 +63,8 @@ LBRM_MESSAGE(expression_end, "expected the end of the expression");
 LBRM_MESSAGE(description_part, "expected a string after `+` in the description");
 LBRM_MESSAGE(binding, "expected an expression after `=`");
 LBRM_MESSAGE(component_declaration1, "expected a component name in the redeclaration");
-LBRM_MESSAGE(replaceable_target, "expected a short class definition or a component after `replaceable`");
+LBRM_MESSAGE(replaceable_target,
+             "expected a short class definition or a component after `replaceable`");
 LBRM_MESSAGE(modification_target, "expected a name to modify after `each` or `final`");
 LBRM_MESSAGE(redeclaration_target, "expected a class or component after `redeclare`");
 LBRM_MESSAGE(argument_after_comma, "expected a modification after `,`");
@@ -108,7 +111,8 @@ LBRM_MESSAGE(rparen, "expected `)`");
 LBRM_MESSAGE(semi_after_external, "expected `;` after the external clause");
 LBRM_MESSAGE(semi_after_annotation, "expected `;` after the class annotation");
 LBRM_MESSAGE(semi_after_element, "expected `;` after the declaration");
-LBRM_MESSAGE(composition_item, "expected a declaration, a section (`equation`, `algorithm`, `public`, `protected`) or `end`");
+LBRM_MESSAGE(composition_item, "expected a declaration, a section (`equation`, `algorithm`, "
+                                "`public`, `protected`) or `end`");
 LBRM_MESSAGE(extends_class_name, "expected the name of the class to extend after `extends`");
 LBRM_MESSAGE(short_base, "expected a class name after `=`");
 LBRM_MESSAGE(enumeration_literal_after_comma, "expected an enumeration literal after `,`");

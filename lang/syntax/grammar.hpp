@@ -408,7 +408,8 @@ struct element_modification_or_replaceable
           must<modification_target>> {};
 /// element-redeclaration : redeclare [ each ] [ final ]
 ///                         ( short-class-definition | component-clause1 | element-replaceable )
-struct redeclaration_target : sor<short_class_definition, component_clause1, element_replaceable> {};
+struct redeclaration_target
+    : sor<short_class_definition, component_clause1, element_replaceable> {};
 struct element_redeclaration
     : seq<kw_redeclare, opt<flag<Kw::Each, kw_each>>, opt<flag<Kw::Final, kw_final>>,
           must<redeclaration_target>> {};
@@ -554,9 +555,11 @@ struct component_declaration_after_comma : seq<component_declaration> {};
 struct component_declaration_first : seq<component_declaration> {};
 /// component-list : component-declaration { "," component-declaration }
 struct component_list
-    : seq<must<component_declaration_first>, star<comma, must<component_declaration_after_comma>>> {};
+    : seq<must<component_declaration_first>,
+          star<comma, must<component_declaration_after_comma>>> {};
 /// component-clause : type-prefix type-specifier [ array-subscripts ] component-list
-struct component_clause : seq<type_prefix, type_specifier, opt<array_subscripts>, component_list> {};
+struct component_clause
+    : seq<type_prefix, type_specifier, opt<array_subscripts>, component_list> {};
 
 /// constraining-clause : constrainedby type-specifier [ class-modification ]
 struct constraining_type : seq<type_specifier> {};

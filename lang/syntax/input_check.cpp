@@ -5,8 +5,8 @@
 namespace lbrm::syntax {
 
 // RFC 3629 section 4 (UTF8-octets): the well-formed byte sequences.
-std::size_t first_invalid_utf8(const std::string& text) {
-    const auto* s = reinterpret_cast<const unsigned char*>(text.data());
+std::size_t first_invalid_utf8(const std::string &text) {
+    const auto *s = reinterpret_cast<const unsigned char *>(text.data());
     const std::size_t n = text.size();
     std::size_t i = 0;
     while (i < n) {
@@ -16,17 +16,17 @@ std::size_t first_invalid_utf8(const std::string& text) {
             continue;
         }
         std::size_t len = 0;
-        unsigned char lo = 0x80, hi = 0xBF;  // range of the second byte
+        unsigned char lo = 0x80, hi = 0xBF; // range of the second byte
         if (c >= 0xC2 && c <= 0xDF) {
             len = 2;
         } else if (c >= 0xE0 && c <= 0xEF) {
             len = 3;
-            if (c == 0xE0) lo = 0xA0;  // no overlong forms
-            if (c == 0xED) hi = 0x9F;  // no surrogates
+            if (c == 0xE0) lo = 0xA0; // no overlong forms
+            if (c == 0xED) hi = 0x9F; // no surrogates
         } else if (c >= 0xF0 && c <= 0xF4) {
             len = 4;
             if (c == 0xF0) lo = 0x90;
-            if (c == 0xF4) hi = 0x8F;  // nothing above U+10FFFF
+            if (c == 0xF4) hi = 0x8F; // nothing above U+10FFFF
         } else {
             return i;
         }
@@ -39,8 +39,8 @@ std::size_t first_invalid_utf8(const std::string& text) {
     return n;
 }
 
-bool check_input(const std::string& text, std::uint32_t file, Diagnostics& diags,
-                 const ParseLimits& limits, std::uint32_t& start) {
+bool check_input(const std::string &text, std::uint32_t file, Diagnostics &diags,
+                 const ParseLimits &limits, std::uint32_t &start) {
     start = 0;
     if (text.size() > limits.max_source_bytes || text.size() > 0xFFFFFFF0u) {
         diags.error("P010", Span{file, 0, 0},
@@ -67,4 +67,4 @@ bool check_input(const std::string& text, std::uint32_t file, Diagnostics& diags
     return true;
 }
 
-}  // namespace lbrm::syntax
+} // namespace lbrm::syntax

@@ -16,10 +16,10 @@
 namespace lbrm::syntax {
 
 /// True when `text` may be parsed; `start` is set past a byte order mark.
-bool check_input(const std::string& text, std::uint32_t file, Diagnostics& diags,
-                 const ParseLimits& limits, std::uint32_t& start);
+bool check_input(const std::string &text, std::uint32_t file, Diagnostics &diags,
+                 const ParseLimits &limits, std::uint32_t &start);
 
 /// The offset of the first byte that is not part of valid UTF-8, or text.size().
-std::size_t first_invalid_utf8(const std::string& text);
+std::size_t first_invalid_utf8(const std::string &text);
 
-}  // namespace lbrm::syntax
+} // namespace lbrm::syntax

@@ -12,49 +12,45 @@ namespace lbrm::syntax::detail {
 
 namespace {
 
-bool is_nondigit(char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
-}
+bool is_nondigit(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; }
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
 // Modelica 3.6 section 2.3.3: the keywords, sorted for binary search.
-constexpr std::array<std::string_view, 62> keywords = {
-    "algorithm", "and",        "annotation", "block",       "break",     "class",
-    "connect",   "connector",  "constant",   "constrainedby", "der",     "discrete",
-    "each",      "else",       "elseif",     "elsewhen",    "encapsulated", "end",
-    "enumeration", "equation", "expandable", "extends",     "external",  "false",
-    "final",     "flow",       "for",        "function",    "if",        "import",
-    "impure",    "in",         "initial",    "inner",       "input",     "loop",
-    "model",     "not",        "operator",   "or",          "outer",     "output",
-    "package",   "parameter",  "partial",    "protected",   "public",    "pure",
-    "record",    "redeclare",  "replaceable", "return",     "stream",    "then",
-    "true",      "type",       "when",       "while",       "within",    "",
-    "",          "",
+// clang-format off
+constexpr std::array<std::string_view, 59> keywords = {
+    "algorithm", "and", "annotation", "block", "break", "class", "connect", "connector",
+    "constant", "constrainedby", "der", "discrete", "each", "else", "elseif", "elsewhen",
+    "encapsulated", "end", "enumeration", "equation", "expandable", "extends", "external",
+    "false", "final", "flow", "for", "function", "if", "import", "impure", "in", "initial",
+    "inner", "input", "loop", "model", "not", "operator", "or", "outer", "output", "package",
+    "parameter", "partial", "protected", "public", "pure", "record", "redeclare", "replaceable",
+    "return", "stream", "then", "true", "type", "when", "while", "within",
 };
+// clang-format on
 
-std::uint32_t word_length(const std::string& text, std::uint32_t at) {
+std::uint32_t word_length(const std::string &text, std::uint32_t at) {
     std::uint32_t i = at;
     if (i >= text.size() || !is_nondigit(text[i])) return 0;
-    while (i < text.size() && (is_nondigit(text[i]) || is_digit(text[i]))) ++i;
+    while (i < text.size() && (is_nondigit(text[i]) || is_digit(text[i])))
+        ++i;
     return i - at;
 }
 
-}  // namespace
+} // namespace
 
 bool is_keyword(std::string_view word) {
-    auto last = std::find(keywords.begin(), keywords.end(), std::string_view{});
-    return std::binary_search(keywords.begin(), last, word);
+    return std::binary_search(keywords.begin(), keywords.end(), word);
 }
 
-std::uint32_t scan_keyword(const std::string& text, std::uint32_t at) {
+std::uint32_t scan_keyword(const std::string &text, std::uint32_t at) {
     std::uint32_t n = word_length(text, at);
     return n != 0 && is_keyword(std::string_view(text).substr(at, n)) ? n : 0;
 }
 
 // Whitespace is any of the ASCII layout characters; comments are those of section 2.2 (not
 // nested: the first `*/` closes a `/*`).
-std::uint32_t skip_whitespace(ParseState& st, std::uint32_t at) {
-    const std::string& t = st.text;
+std::uint32_t skip_whitespace(ParseState &st, std::uint32_t at) {
+    const std::string &t = st.text;
     const auto n = static_cast<std::uint32_t>(t.size());
     std::uint32_t i = at;
     while (i < n) {
@@ -62,7 +58,8 @@ std::uint32_t skip_whitespace(ParseState& st, std::uint32_t at) {
         if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v') {
             ++i;
         } else if (c == '/' && i + 1 < n && t[i + 1] == '/') {
-            while (i < n && t[i] != '\n' && t[i] != '\r') ++i;
+            while (i < n && t[i] != '\n' && t[i] != '\r')
+                ++i;
         } else if (c == '/' && i + 1 < n && t[i + 1] == '*') {
             std::size_t close = t.find("*/", i + 2);
             if (close == std::string::npos)
@@ -79,8 +76,8 @@ std::uint32_t skip_whitespace(ParseState& st, std::uint32_t at) {
 // Q-IDENT = "'" { Q-CHAR | S-ESCAPE } "'"
 // The quotes are part of a Q-IDENT (`'x'` and `x` are different names), so the text is kept as
 // written.
-std::uint32_t scan_ident(ParseState& st, std::uint32_t at) {
-    const std::string& t = st.text;
+std::uint32_t scan_ident(ParseState &st, std::uint32_t at) {
+    const std::string &t = st.text;
     const auto n = static_cast<std::uint32_t>(t.size());
     std::uint32_t len = 0;
     if (at < n && t[at] == '\'') {
@@ -90,7 +87,8 @@ std::uint32_t scan_ident(ParseState& st, std::uint32_t at) {
             ++i;
         }
         if (i >= n || t[i] != '\'')
-            fail("P019", st.span(at, at + 1), "unterminated quoted identifier: `'` without a closing `'`");
+            fail("P019", st.span(at, at + 1),
+                 "unterminated quoted identifier: `'` without a closing `'`");
         len = i + 1 - at;
     } else {
         len = word_length(t, at);
@@ -107,18 +105,21 @@ std::uint32_t scan_ident(ParseState& st, std::uint32_t at) {
 
 // STRING = '"' { S-CHAR | S-ESCAPE } '"'
 // S-ESCAPE = "\'" | "\"" | "\?" | "\\" | "\a" | "\b" | "\f" | "\n" | "\r" | "\t" | "\v"
-std::uint32_t scan_string(ParseState& st, std::uint32_t at, std::string& out) {
-    const std::string& t = st.text;
+std::uint32_t scan_string(ParseState &st, std::uint32_t at, std::string &out) {
+    const std::string &t = st.text;
     const auto n = static_cast<std::uint32_t>(t.size());
     if (at >= n || t[at] != '"') return 0;
     out.clear();
     std::uint32_t i = at + 1;
     while (true) {
-        if (i >= n) fail("P004", st.span(at, at + 1), "unterminated string: `\"` without a closing `\"`");
+        if (i >= n)
+            fail("P004", st.span(at, at + 1), "unterminated string: `\"` without a closing `\"`");
         char c = t[i];
         if (c == '"') break;
         if (c == '\\') {
-            if (i + 1 >= n) fail("P004", st.span(at, at + 1), "unterminated string: `\"` without a closing `\"`");
+            if (i + 1 >= n)
+                fail("P004", st.span(at, at + 1),
+                     "unterminated string: `\"` without a closing `\"`");
             char e = t[i + 1];
             char d = 0;
             switch (e) {
@@ -134,8 +135,8 @@ std::uint32_t scan_string(ParseState& st, std::uint32_t at, std::string& out) {
             case 't': d = '\t'; break;
             case 'v': d = '\v'; break;
             default: {
-                std::string shown = (static_cast<unsigned char>(e) < 0x20) ? std::string(" ")
-                                                                           : std::string(1, e);
+                std::string shown =
+                    (static_cast<unsigned char>(e) < 0x20) ? std::string(" ") : std::string(1, e);
                 fail("P014", st.span(i, i + 2),
                      fmt::format("invalid escape sequence `\\{}` in a string; valid are \\' \\\" "
                                  "\\? \\\\ \\a \\b \\f \\n \\r \\t \\v",
@@ -159,20 +160,22 @@ std::uint32_t scan_string(ParseState& st, std::uint32_t at, std::string& out) {
 // UNSIGNED-NUMBER = UNSIGNED-INTEGER [ "." [ UNSIGNED-INTEGER ] ]
 //                   [ ( "e" | "E" ) [ "+" | "-" ] UNSIGNED-INTEGER ]
 // A literal without "." or exponent is an Integer literal, any other a Real literal.
-std::uint32_t scan_number(ParseState& st, std::uint32_t at, ast::Expr& expr) {
-    const std::string& t = st.text;
+std::uint32_t scan_number(ParseState &st, std::uint32_t at, ast::Expr &expr) {
+    const std::string &t = st.text;
     const auto n = static_cast<std::uint32_t>(t.size());
     if (at >= n || !is_digit(t[at])) return 0;
     std::uint32_t i = at;
     bool real = false;
-    while (i < n && is_digit(t[i])) ++i;
-    if (i < n && t[i] == '.' && !(i + 1 < n && (t[i + 1] == '*' || t[i + 1] == '/' ||
-                                                 t[i + 1] == '^' || t[i + 1] == '+' ||
-                                                 t[i + 1] == '-'))) {
+    while (i < n && is_digit(t[i]))
+        ++i;
+    if (i < n && t[i] == '.' &&
+        !(i + 1 < n && (t[i + 1] == '*' || t[i + 1] == '/' || t[i + 1] == '^' || t[i + 1] == '+' ||
+                        t[i + 1] == '-'))) {
         // `1.*x` reads as `1 .* x`, the element-wise operator, not as `1. * x`
         real = true;
         ++i;
-        while (i < n && is_digit(t[i])) ++i;
+        while (i < n && is_digit(t[i]))
+            ++i;
     }
     if (i < n && (t[i] == 'e' || t[i] == 'E')) {
         std::uint32_t j = i + 1;
@@ -183,15 +186,16 @@ std::uint32_t scan_number(ParseState& st, std::uint32_t at, ast::Expr& expr) {
                              t.substr(at, j - at)));
         real = true;
         i = j;
-        while (i < n && is_digit(t[i])) ++i;
+        while (i < n && is_digit(t[i]))
+            ++i;
     }
     std::uint32_t len = i - at;
     if (len > st.limits.max_literal_bytes)
         fail("P011", st.span(at, at + 1),
              fmt::format("number literal longer than the limit of {} bytes (max_literal_bytes)",
                          st.limits.max_literal_bytes));
-    const char* b = t.data() + at;
-    const char* e = t.data() + i;
+    const char *b = t.data() + at;
+    const char *e = t.data() + i;
     expr.literal_text.assign(b, e);
     if (real) {
         expr.kind = ast::ExprKind::Real;
@@ -199,7 +203,7 @@ std::uint32_t scan_number(ParseState& st, std::uint32_t at, ast::Expr& expr) {
         if (r.ec == std::errc::result_out_of_range) {
             // underflow to zero is harmless; overflow is an error
             bool tiny = false;
-            for (const char* p = b; p < e && *p != 'e' && *p != 'E'; ++p)
+            for (const char *p = b; p < e && *p != 'e' && *p != 'E'; ++p)
                 if (*p >= '1' && *p <= '9') tiny = true;
             std::size_t epos = expr.literal_text.find_first_of("eE");
             if (tiny && epos != std::string::npos && epos + 1 < expr.literal_text.size() &&
@@ -223,8 +227,8 @@ std::uint32_t scan_number(ParseState& st, std::uint32_t at, ast::Expr& expr) {
     return len;
 }
 
-std::string describe_token(const ParseState& st, std::uint32_t at) {
-    const std::string& t = st.text;
+std::string describe_token(const ParseState &st, std::uint32_t at) {
+    const std::string &t = st.text;
     if (at >= t.size()) return "end of file";
     if (std::uint32_t k = scan_keyword(t, at)) return fmt::format("keyword `{}`", t.substr(at, k));
     if (std::uint32_t w = word_length(t, at)) {
@@ -236,17 +240,18 @@ std::string describe_token(const ParseState& st, std::uint32_t at) {
     if (c == '\'') return "a quoted identifier";
     if (is_digit(c)) {
         std::uint32_t i = at;
-        while (i < t.size() && i - at < 40 && (is_digit(t[i]) || t[i] == '.')) ++i;
+        while (i < t.size() && i - at < 40 && (is_digit(t[i]) || t[i] == '.'))
+            ++i;
         return fmt::format("number `{}`", t.substr(at, i - at));
     }
     auto u = static_cast<unsigned char>(c);
     if (u < 0x20 || u >= 0x7f) return fmt::format("character U+{:04X}", u < 0x80 ? u : 0xFFFD);
     // two-character operators
-    static constexpr std::array<std::string_view, 14> ops = {
-        ":=", "==", "<=", ">=", "<>", ".+", ".-", ".*", "./", ".^", "", "", "", ""};
+    static constexpr std::array<std::string_view, 10> ops = {":=", "==", "<=", ">=", "<>",
+                                                             ".+", ".-", ".*", "./", ".^"};
     for (std::string_view op : ops)
-        if (!op.empty() && t.compare(at, op.size(), op) == 0) return fmt::format("`{}`", op);
+        if (t.compare(at, op.size(), op) == 0) return fmt::format("`{}`", op);
     return fmt::format("`{}`", c);
 }
 
-}  // namespace lbrm::syntax::detail
+} // namespace lbrm::syntax::detail

@@ -21,23 +21,23 @@ namespace lbrm::syntax::detail {
 
 /// Skips whitespace and comments (`// ...` to the end of the line, `/* ... */`) from `at`;
 /// returns the offset after them. An unterminated `/*` is an error [P005].
-std::uint32_t skip_whitespace(ParseState& st, std::uint32_t at);
+std::uint32_t skip_whitespace(ParseState &st, std::uint32_t at);
 
 /// IDENT = NONDIGIT { DIGIT | NONDIGIT } | Q-IDENT. Keywords are not identifiers (returns 0).
 /// Enforces max_identifier_bytes [P012]; an unterminated quoted identifier is an error [P019].
-std::uint32_t scan_ident(ParseState& st, std::uint32_t at);
+std::uint32_t scan_ident(ParseState &st, std::uint32_t at);
 
 /// The length of the keyword at `at`, or 0 (used to say "found keyword `model`").
-std::uint32_t scan_keyword(const std::string& text, std::uint32_t at);
+std::uint32_t scan_keyword(const std::string &text, std::uint32_t at);
 bool is_keyword(std::string_view word);
 
 /// STRING = '"' { S-CHAR | S-ESCAPE } '"', decoded into `out` [P004, P011, P014].
-std::uint32_t scan_string(ParseState& st, std::uint32_t at, std::string& out);
+std::uint32_t scan_string(ParseState &st, std::uint32_t at, std::string &out);
 
 /// UNSIGNED-NUMBER; pushes nothing, fills `expr` as an Integer or Real literal [P011, P015, P016].
-std::uint32_t scan_number(ParseState& st, std::uint32_t at, ast::Expr& expr);
+std::uint32_t scan_number(ParseState &st, std::uint32_t at, ast::Expr &expr);
 
 /// A short description of the token at `at` for "found ..." in messages.
-std::string describe_token(const ParseState& st, std::uint32_t at);
+std::string describe_token(const ParseState &st, std::uint32_t at);
 
-}  // namespace lbrm::syntax::detail
+} // namespace lbrm::syntax::detail

@@ -119,13 +119,13 @@ struct Within {
     std::vector<ast::Name> names;
 };
 
-using Value = std::variant<Flag, OpTok, StrTok, ast::ExprPtr, ast::Name, ast::ComponentRef,
-                           Subscripts, Row, Args, ast::NamedArg, ast::ForIndex, ForIndices,
-                           Description, Annotation, ClassMod, ast::ModificationPtr, ast::ModArg,
-                           Declaration, Elements, ClassPrefixes, ClassDefV,
-                           ast::ConstrainingClause, ast::Equation, ast::Statement, EquationList,
-                           StatementList, ast::EquationSection, ast::AlgorithmSection,
-                           ast::EnumLiteral, External, ImportNames, Within>;
+using Value =
+    std::variant<Flag, OpTok, StrTok, ast::ExprPtr, ast::Name, ast::ComponentRef, Subscripts, Row,
+                 Args, ast::NamedArg, ast::ForIndex, ForIndices, Description, Annotation, ClassMod,
+                 ast::ModificationPtr, ast::ModArg, Declaration, Elements, ClassPrefixes, ClassDefV,
+                 ast::ConstrainingClause, ast::Equation, ast::Statement, EquationList,
+                 StatementList, ast::EquationSection, ast::AlgorithmSection, ast::EnumLiteral,
+                 External, ImportNames, Within>;
 
 /// A syntax error on its way to the nearest recovery point.
 struct SyntaxError {
@@ -142,19 +142,19 @@ struct OpenClass {
 };
 
 struct ParseState {
-    ParseState(const SourceManager& s, std::uint32_t f, Diagnostics& d, const ParseLimits& l)
+    ParseState(const SourceManager &s, std::uint32_t f, Diagnostics &d, const ParseLimits &l)
         : sources(s), file(f), diags(d), limits(l), text(s.file(f).text()) {}
 
-    const SourceManager& sources;
+    const SourceManager &sources;
     std::uint32_t file;
-    Diagnostics& diags;
-    const ParseLimits& limits;
-    const std::string& text;
+    Diagnostics &diags;
+    const ParseLimits &limits;
+    const std::string &text;
 
     std::vector<Value> values;
     std::vector<OpenClass> open_classes;
-    std::size_t depth = 0;  ///< current nesting depth (see grammar::nest)
-    std::size_t expr_depth = 0;  ///< current expression tree depth (nest and chain)
+    std::size_t depth = 0;      ///< current nesting depth (see grammar::nest)
+    std::size_t expr_depth = 0; ///< current expression tree depth (nest and chain)
 
     // The whitespace rule records the run it skipped, so a node's span can end at its last token
     // rather than after the whitespace and comments that follow it.
@@ -172,7 +172,7 @@ struct ParseState {
     /// The end of the last token before offset `at` (skipping the whitespace run that ends there).
     std::uint32_t token_end(std::uint32_t at) const { return at == ws_end ? ws_begin : at; }
 
-    template <typename T> void push(T&& v) { values.emplace_back(std::forward<T>(v)); }
+    template <typename T> void push(T &&v) { values.emplace_back(std::forward<T>(v)); }
     /// Cuts the value stack back to `mark` (called on every rule failure: the check is inline).
     void truncate(std::size_t mark) {
         if (values.size() > mark) truncate_slow(mark);
@@ -180,10 +180,10 @@ struct ParseState {
     void truncate_slow(std::size_t mark);
 
     /// Records an error (respecting the Diagnostics cap).
-    void report(const SyntaxError& e);
+    void report(const SyntaxError &e);
 };
 
 /// Throws a SyntaxError (used by the lexer and the guards).
 [[noreturn]] void fail(std::string code, Span span, std::string message);
 
-}  // namespace lbrm::syntax::detail
+} // namespace lbrm::syntax::detail

@@ -15,15 +15,16 @@ namespace lbrm::syntax {
 
 namespace detail {
 
-void ParseState::report(const SyntaxError& e) {
+void ParseState::report(const SyntaxError &e) {
     // A second error at the position of the previous one is a consequence of it (e.g. a missing
     // `end` at the end of the file, then the `;` after it): one report is enough.
     if (reported_any && e.span.begin == last_error_at) return;
     if (e.code == "P013") nesting_exceeded = true;
     reported_any = true;
     last_error_at = e.span.begin;
-    Diagnostic& d = diags.error(e.code, e.span, e.message);
-    for (const DiagnosticNote& n : e.notes) d.notes.push_back(n);
+    Diagnostic &d = diags.error(e.code, e.span, e.message);
+    for (const DiagnosticNote &n : e.notes)
+        d.notes.push_back(n);
 }
 
 void ParseState::truncate_slow(std::size_t mark) {
@@ -36,46 +37,55 @@ void ParseState::truncate_slow(std::size_t mark) {
 
 namespace {
 
-std::uint32_t token_length(const ParseState& st, std::uint32_t at) {
-    const std::string& t = st.text;
+std::uint32_t token_length(const ParseState &st, std::uint32_t at) {
+    const std::string &t = st.text;
     if (at >= t.size()) return 0;
     std::uint32_t i = at;
     auto word = [&](char c) {
-        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_' || (c >= '0' && c <= '9');
+        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_' ||
+               (c >= '0' && c <= '9');
     };
     if (word(t[i])) {
-        while (i < t.size() && word(t[i])) ++i;
+        while (i < t.size() && word(t[i]))
+            ++i;
         return i - at;
     }
     return 1;
 }
 
 /// The error for a failed `must<Rule>` at `at`: the rule's message and what was found instead.
-template <typename Rule>
-SyntaxError syntax_error(const ParseState& st, std::uint32_t at) {
-    const std::string& t = st.text;
+template <typename Rule> SyntaxError syntax_error(const ParseState &st, std::uint32_t at) {
+    const std::string &t = st.text;
     Span span = st.span(at, at + std::max<std::uint32_t>(1, token_length(st, at)));
     if (at >= t.size()) span = st.span(at, at);
     std::string found = describe_token(st, at);
     if (at + 1 < t.size() && t[at] == '.' && t[at + 1] >= '0' && t[at + 1] <= '9')
-        return {"P020", span, "a real literal needs a digit before the point: write `0.5`, not `.5`", {}};
+        return {"P020",
+                span,
+                "a real literal needs a digit before the point: write `0.5`, not `.5`",
+                {}};
     if (at < t.size()) {
         auto c = static_cast<unsigned char>(t[at]);
-        bool known = c >= 0x20 && c < 0x7f && std::string_view("$#@?`~!|&%\\").find(static_cast<char>(c)) == std::string_view::npos;
+        bool known =
+            c >= 0x20 && c < 0x7f &&
+            std::string_view("$#@?`~!|&%\\").find(static_cast<char>(c)) == std::string_view::npos;
         if (!known && c != '\t' && c != '\n' && c != '\r')
             return {"P007", span, fmt::format("invalid character {} in the source", found), {}};
     }
     if constexpr (grammar::expects_name<Rule>) {
         if (std::uint32_t k = scan_keyword(t, at))
-            return {"P006", st.span(at, at + k),
+            return {"P006",
+                    st.span(at, at + k),
                     fmt::format("`{}` is a reserved keyword and cannot be used as a name",
                                 t.substr(at, k)),
                     {}};
     }
     if constexpr (std::is_same_v<Rule, grammar::assign_or_call>) {
         if (at < t.size() && t[at] == '=')
-            return {"P021", span,
-                    "expected `:=` in an assignment, found `=` (`=` is for equations)", {}};
+            return {"P021",
+                    span,
+                    "expected `:=` in an assignment, found `=` (`=` is for equations)",
+                    {}};
     }
     if constexpr (std::is_same_v<Rule, grammar::equation_item> ||
                   std::is_same_v<Rule, grammar::statement_item> ||
@@ -84,24 +94,27 @@ SyntaxError syntax_error(const ParseState& st, std::uint32_t at) {
         for (std::string_view kw : {"if", "for", "when", "while"}) {
             if (std::uint32_t k = scan_keyword(t, at); k == 3 && t.compare(at, 3, "end") == 0) {
                 std::uint32_t j = at + 3;
-                while (j < t.size() && (t[j] == ' ' || t[j] == '\t')) ++j;
+                while (j < t.size() && (t[j] == ' ' || t[j] == '\t'))
+                    ++j;
                 if (t.compare(j, kw.size(), kw) == 0)
-                    return {"P001", st.span(at, static_cast<std::uint32_t>(j + kw.size())),
-                            fmt::format("`end {}` without an open `{}`", kw, kw), {}};
+                    return {"P001",
+                            st.span(at, static_cast<std::uint32_t>(j + kw.size())),
+                            fmt::format("`end {}` without an open `{}`", kw, kw),
+                            {}};
             }
         }
         for (std::string_view kw : {"else", "elseif", "elsewhen"})
             if (scan_keyword(t, at) == kw.size() && t.compare(at, kw.size(), kw) == 0)
                 return {"P001", span, fmt::format("`{}` without an open `if` or `when`", kw), {}};
     }
-    const char* msg = grammar::error_message<Rule>;
+    const char *msg = grammar::error_message<Rule>;
     if (!msg) msg = "syntax error";
     return {"P001", span, fmt::format("{}, found {}", msg, found), {}};
 }
 
-}  // namespace
+} // namespace
 
-}  // namespace detail
+} // namespace detail
 
 namespace grammar {
 
@@ -110,11 +123,10 @@ using detail::SyntaxError;
 
 /// Builds the AST as rules succeed and cuts the value stack back as rules fail (see
 /// parse_state.hpp); raises SyntaxError with the rule's message.
-template <typename Rule>
-struct control : pg::normal<Rule> {
+template <typename Rule> struct control : pg::normal<Rule> {
     template <pg::apply_mode A, pg::rewind_mode M, template <typename...> class Action,
               template <typename...> class Control, typename ParseInput>
-    [[nodiscard]] static bool match(ParseInput& in, ParseState& st) {
+    [[nodiscard]] static bool match(ParseInput &in, ParseState &st) {
         const std::size_t mark = st.values.size();
         if constexpr (detail::builder<Rule>::node) {
             const std::uint32_t begin = offset_of(in.current(), st);
@@ -133,14 +145,14 @@ struct control : pg::normal<Rule> {
     }
 
     template <typename ParseInput>
-    [[noreturn]] static void raise(const ParseInput& in, ParseState& st) {
+    [[noreturn]] static void raise(const ParseInput &in, ParseState &st) {
         throw detail::syntax_error<Rule>(st, offset_of(in.current(), st));
     }
 };
 
 template <pg::apply_mode, pg::rewind_mode, template <typename...> class,
           template <typename...> class, typename ParseInput>
-bool ws::match(ParseInput& in, ParseState& st) {
+bool ws::match(ParseInput &in, ParseState &st) {
     const std::uint32_t at = offset_of(in.current(), st);
     const std::uint32_t to = detail::skip_whitespace(st, at);
     st.ws_begin = at;
@@ -151,18 +163,19 @@ bool ws::match(ParseInput& in, ParseState& st) {
 
 template <pg::apply_mode, pg::rewind_mode, template <typename...> class,
           template <typename...> class, typename ParseInput>
-bool IDENT::match(ParseInput& in, ParseState& st) {
+bool IDENT::match(ParseInput &in, ParseState &st) {
     const std::uint32_t at = offset_of(in.current(), st);
     const std::uint32_t n = detail::scan_ident(st, at);
     if (n == 0) return false;
     st.push(ast::Name{st.text.substr(at, n), st.span(at, at + n)});
     in.bump(n);
-    return ws::match<pg::apply_mode::action, pg::rewind_mode::dontcare, pg::nothing, control>(in, st);
+    return ws::match<pg::apply_mode::action, pg::rewind_mode::dontcare, pg::nothing, control>(in,
+                                                                                              st);
 }
 
 template <pg::apply_mode, pg::rewind_mode, template <typename...> class,
           template <typename...> class, typename ParseInput>
-bool STRING::match(ParseInput& in, ParseState& st) {
+bool STRING::match(ParseInput &in, ParseState &st) {
     const std::uint32_t at = offset_of(in.current(), st);
     detail::StrTok tok;
     const std::uint32_t n = detail::scan_string(st, at, tok.text);
@@ -170,12 +183,13 @@ bool STRING::match(ParseInput& in, ParseState& st) {
     tok.span = st.span(at, at + n);
     st.push(std::move(tok));
     in.bump(n);
-    return ws::match<pg::apply_mode::action, pg::rewind_mode::dontcare, pg::nothing, control>(in, st);
+    return ws::match<pg::apply_mode::action, pg::rewind_mode::dontcare, pg::nothing, control>(in,
+                                                                                              st);
 }
 
 template <pg::apply_mode, pg::rewind_mode, template <typename...> class,
           template <typename...> class, typename ParseInput>
-bool UNSIGNED_NUMBER::match(ParseInput& in, ParseState& st) {
+bool UNSIGNED_NUMBER::match(ParseInput &in, ParseState &st) {
     const std::uint32_t at = offset_of(in.current(), st);
     ast::Expr e;
     const std::uint32_t n = detail::scan_number(st, at, e);
@@ -183,11 +197,12 @@ bool UNSIGNED_NUMBER::match(ParseInput& in, ParseState& st) {
     e.span = st.span(at, at + n);
     st.push(detail::make_expr(std::move(e)));
     in.bump(n);
-    return ws::match<pg::apply_mode::action, pg::rewind_mode::dontcare, pg::nothing, control>(in, st);
+    return ws::match<pg::apply_mode::action, pg::rewind_mode::dontcare, pg::nothing, control>(in,
+                                                                                              st);
 }
 
 template <typename ParseInput>
-[[noreturn]] void expression_too_deep(ParseInput& in, ParseState& st) {
+[[noreturn]] void expression_too_deep(ParseInput &in, ParseState &st) {
     const std::uint32_t end = st.token_end(offset_of(in.current(), st));
     detail::fail("P013", st.span(end > 0 ? end - 1 : 0, end),
                  fmt::format("expression deeper than the limit of {} levels "
@@ -199,22 +214,24 @@ template <typename ParseInput>
 template <typename... R>
 template <pg::apply_mode A, pg::rewind_mode M, template <typename...> class Action,
           template <typename...> class Control, typename ParseInput>
-bool nest<R...>::match(ParseInput& in, ParseState& st) {
+bool nest<R...>::match(ParseInput &in, ParseState &st) {
     if (st.depth >= st.limits.max_nesting) {
         // point at the opening token just read: `(`, `[`, `{`, `if`, `for`, a class name...
         const std::uint32_t end = st.token_end(offset_of(in.current(), st));
         std::uint32_t begin = end > 0 ? end - 1 : 0;
         auto word = [&](char c) {
-            return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_' || (c >= '0' && c <= '9');
+            return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_' ||
+                   (c >= '0' && c <= '9');
         };
-        while (begin > 0 && word(st.text[begin]) && word(st.text[begin - 1])) --begin;
+        while (begin > 0 && word(st.text[begin]) && word(st.text[begin - 1]))
+            --begin;
         detail::fail("P013", st.span(begin, end),
                      fmt::format("nesting deeper than the limit of {} levels (max_nesting)",
                                  st.limits.max_nesting));
     }
     if (st.expr_depth >= st.limits.max_expression_depth) expression_too_deep(in, st);
     struct Guard {
-        ParseState& st;
+        ParseState &st;
         ~Guard() {
             --st.depth;
             --st.expr_depth;
@@ -228,10 +245,10 @@ bool nest<R...>::match(ParseInput& in, ParseState& st) {
 template <typename Operand, typename Op, typename Next>
 template <pg::apply_mode A, pg::rewind_mode M, template <typename...> class Action,
           template <typename...> class Control, typename ParseInput>
-bool chain<Operand, Op, Next>::match(ParseInput& in, ParseState& st) {
+bool chain<Operand, Op, Next>::match(ParseInput &in, ParseState &st) {
     if (!Control<Operand>::template match<A, M, Action, Control>(in, st)) return false;
     struct Guard {
-        ParseState& st;
+        ParseState &st;
         std::size_t added = 0;
         ~Guard() { st.expr_depth -= added; }
     } guard{st};
@@ -250,31 +267,32 @@ bool is_word(char c) {
     return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_' || (c >= '0' && c <= '9');
 }
 
-bool word_at(const std::string& t, std::uint32_t at, std::string_view w) {
-    return t.compare(at, w.size(), w) == 0 && (at + w.size() >= t.size() || !is_word(t[at + w.size()]));
+bool word_at(const std::string &t, std::uint32_t at, std::string_view w) {
+    return t.compare(at, w.size(), w) == 0 &&
+           (at + w.size() >= t.size() || !is_word(t[at + w.size()]));
 }
 
-std::uint32_t skip_ws_quietly(ParseState& st, std::uint32_t at) {
+std::uint32_t skip_ws_quietly(ParseState &st, std::uint32_t at) {
     try {
         return detail::skip_whitespace(st, at);
-    } catch (const SyntaxError&) {
-        return static_cast<std::uint32_t>(st.text.size());  // unterminated comment: rest is gone
+    } catch (const SyntaxError &) {
+        return static_cast<std::uint32_t>(st.text.size()); // unterminated comment: rest is gone
     }
 }
 
 /// Skips tokens from `at` to the synchronization point of `sync` (see recover<>): past the next
 /// `;` outside brackets and nested blocks, or before a keyword that ends the enclosing list.
 /// Always moves past at least one token.
-std::uint32_t skip_to_sync(ParseState& st, std::uint32_t at, Sync sync) {
-    const std::string& t = st.text;
+std::uint32_t skip_to_sync(ParseState &st, std::uint32_t at, Sync sync) {
+    const std::string &t = st.text;
     const auto n = static_cast<std::uint32_t>(t.size());
     std::uint32_t i = skip_ws_quietly(st, at);
     const std::uint32_t start = i;
-    int brackets = 0;       // ( and { (a `;` inside them is an error: it ends the item anyway)
-    int squares = 0;        // [ (a `;` inside is a matrix row separator)
-    std::uint32_t fallback = n;  // the first `;` outside ( and {, if the [ never close
-    int blocks = 0;         // if/for/when/while blocks opened inside the skipped text
-    bool item_start = true;  // at the start of an equation or statement
+    int brackets = 0;           // ( and { (a `;` inside them is an error: it ends the item anyway)
+    int squares = 0;            // [ (a `;` inside is a matrix row separator)
+    std::uint32_t fallback = n; // the first `;` outside ( and {, if the [ never close
+    int blocks = 0;             // if/for/when/while blocks opened inside the skipped text
+    bool item_start = true;     // at the start of an equation or statement
     while (i < n) {
         const char c = t[i];
         const bool first = i == start;
@@ -313,15 +331,18 @@ std::uint32_t skip_to_sync(ParseState& st, std::uint32_t at, Sync sync) {
             ++i;
         } else if (c == '"') {
             std::uint32_t j = i + 1;
-            while (j < n && t[j] != '"') j += (t[j] == '\\') ? 2 : 1;
+            while (j < n && t[j] != '"')
+                j += (t[j] == '\\') ? 2 : 1;
             i = std::min(n, j + 1);
         } else if (c == '\'') {
             std::uint32_t j = i + 1;
-            while (j < n && t[j] != '\'' && t[j] != '\n') j += (t[j] == '\\') ? 2 : 1;
+            while (j < n && t[j] != '\'' && t[j] != '\n')
+                j += (t[j] == '\\') ? 2 : 1;
             i = std::min(n, j + 1);
         } else if (is_word(c)) {
             std::uint32_t j = i;
-            while (j < n && is_word(t[j])) ++j;
+            while (j < n && is_word(t[j]))
+                ++j;
             std::string_view w(t.data() + i, j - i);
             if (sync == Sync::Equation && brackets == 0) {
                 if (item_start && (w == "if" || w == "for" || w == "when" || w == "while")) {
@@ -332,7 +353,8 @@ std::uint32_t skip_to_sync(ParseState& st, std::uint32_t at, Sync sync) {
                         word_at(t, k, "while")) {
                         --blocks;
                         j = k;
-                        while (j < n && is_word(t[j])) ++j;
+                        while (j < n && is_word(t[j]))
+                            ++j;
                     }
                 }
                 next_item_start = w == "then" || w == "else" || w == "loop";
@@ -347,20 +369,20 @@ std::uint32_t skip_to_sync(ParseState& st, std::uint32_t at, Sync sync) {
     return fallback;
 }
 
-}  // namespace
+} // namespace
 
 template <Sync S, typename R>
 template <pg::apply_mode A, pg::rewind_mode M, template <typename...> class Action,
           template <typename...> class Control, typename ParseInput>
-bool recover<S, R>::match(ParseInput& in, ParseState& st) {
+bool recover<S, R>::match(ParseInput &in, ParseState &st) {
     const std::size_t values = st.values.size();
     const std::size_t open = st.open_classes.size();
     const std::size_t depth = st.depth;
     const std::size_t expr_depth = st.expr_depth;
-    const char* start = in.current();
+    const char *start = in.current();
     try {
         return Control<R>::template match<A, M, Action, Control>(in, st);
-    } catch (const SyntaxError& e) {
+    } catch (const SyntaxError &e) {
         st.report(e);
         st.truncate(values);
         st.open_classes.resize(open);
@@ -368,7 +390,7 @@ bool recover<S, R>::match(ParseInput& in, ParseState& st) {
         st.expr_depth = expr_depth;
         std::uint32_t to = 0;
         if (e.code == "P004" || e.code == "P005" || e.code == "P019") {
-            to = static_cast<std::uint32_t>(st.text.size());  // the rest is inside the token
+            to = static_cast<std::uint32_t>(st.text.size()); // the rest is inside the token
         } else {
             to = skip_to_sync(st, offset_of(start, st), S);
         }
@@ -382,9 +404,9 @@ bool recover<S, R>::match(ParseInput& in, ParseState& st) {
 
 template <pg::apply_mode, pg::rewind_mode, template <typename...> class,
           template <typename...> class, typename ParseInput>
-bool open_class::match(ParseInput&, ParseState& st) {
+bool open_class::match(ParseInput &, ParseState &st) {
     for (auto it = st.values.rbegin(); it != st.values.rend(); ++it) {
-        if (const ast::Name* n = std::get_if<ast::Name>(&*it)) {
+        if (const ast::Name *n = std::get_if<ast::Name>(&*it)) {
             st.open_classes.push_back(detail::OpenClass{n->text, n->span});
             return true;
         }
@@ -395,16 +417,17 @@ bool open_class::match(ParseInput&, ParseState& st) {
 
 template <pg::apply_mode, pg::rewind_mode, template <typename...> class,
           template <typename...> class, typename ParseInput>
-bool class_end::match(ParseInput& in, ParseState& st) {
+bool class_end::match(ParseInput &in, ParseState &st) {
     if (st.open_classes.empty()) return true;
     const detail::OpenClass open = st.open_classes.back();
     st.open_classes.pop_back();
-    const std::string& t = st.text;
+    const std::string &t = st.text;
     const std::uint32_t at = offset_of(in.current(), st);
     auto missing = [&] {
         // after a nesting error the rest of the file was skipped: the missing ends are its echo
         if (st.nesting_exceeded && at >= t.size()) return;
-        SyntaxError e{"P002", st.span(at, at + (at < t.size() ? 1 : 0)),
+        SyntaxError e{"P002",
+                      st.span(at, at + (at < t.size() ? 1 : 0)),
                       fmt::format("missing `end {};` for class `{}`, found {}", open.name,
                                   open.name, detail::describe_token(st, at)),
                       {DiagnosticNote{open.span, fmt::format("class `{}` opened", open.name)}}};
@@ -419,21 +442,23 @@ bool class_end::match(ParseInput& in, ParseState& st) {
     std::uint32_t len = 0;
     try {
         len = detail::scan_ident(st, name_at);
-    } catch (const SyntaxError&) {
+    } catch (const SyntaxError &) {
         len = 0;
     }
     if (len == 0) {
-        st.report(SyntaxError{"P001", st.span(at, at + 3),
+        st.report(SyntaxError{"P001",
+                              st.span(at, at + 3),
                               fmt::format("expected `end {};`, found `end` followed by {}",
                                           open.name, detail::describe_token(st, name_at)),
                               {}});
         in.bump(name_at - at);
-        return ws::match<pg::apply_mode::action, pg::rewind_mode::dontcare, pg::nothing, control>(in, st);
+        return ws::match<pg::apply_mode::action, pg::rewind_mode::dontcare, pg::nothing, control>(
+            in, st);
     }
     const std::string end_name = t.substr(name_at, len);
     if (end_name != open.name) {
         // `end P;` where P is an enclosing class: this class lacks its end; leave `end P;` to P
-        for (const detail::OpenClass& outer : st.open_classes) {
+        for (const detail::OpenClass &outer : st.open_classes) {
             if (outer.name == end_name) {
                 missing();
                 st.implicit_end_at = at;
@@ -441,51 +466,52 @@ bool class_end::match(ParseInput& in, ParseState& st) {
             }
         }
         st.report(SyntaxError{
-            "P003", st.span(name_at, name_at + len),
+            "P003",
+            st.span(name_at, name_at + len),
             fmt::format("`end {}` does not match the name of class `{}`", end_name, open.name),
             {DiagnosticNote{open.span, fmt::format("class `{}` opened", open.name)}}});
     }
     st.push(ast::Name{end_name, st.span(name_at, name_at + len)});
     in.bump(name_at + len - at);
-    return ws::match<pg::apply_mode::action, pg::rewind_mode::dontcare, pg::nothing, control>(in, st);
+    return ws::match<pg::apply_mode::action, pg::rewind_mode::dontcare, pg::nothing, control>(in,
+                                                                                              st);
 }
 
-}  // namespace grammar
+} // namespace grammar
 
 namespace {
 
 using Input = tao::pegtl::memory_input<tao::pegtl::tracking_mode::lazy, tao::pegtl::eol::lf_crlf>;
 
-template <typename Grammar>
-bool run(detail::ParseState& st, std::uint32_t start) {
-    const std::string& text = st.text;
+template <typename Grammar> bool run(detail::ParseState &st, std::uint32_t start) {
+    const std::string &text = st.text;
     Input in(text.data() + start, text.data() + text.size(), "");
     try {
         return tao::pegtl::parse<Grammar, tao::pegtl::nothing, grammar::control>(in, st);
-    } catch (const detail::SyntaxError& e) {
+    } catch (const detail::SyntaxError &e) {
         st.report(e);
         return false;
     }
 }
 
-}  // namespace
+} // namespace
 
-ast::StoredDefinition parse_file(const SourceManager& sources, std::uint32_t file,
-                                 Diagnostics& diags, const ParseLimits& limits) {
+ast::StoredDefinition parse_file(const SourceManager &sources, std::uint32_t file,
+                                 Diagnostics &diags, const ParseLimits &limits) {
     ast::StoredDefinition out;
     out.file = file;
-    const SourceFile& src = sources.file(file);
+    const SourceFile &src = sources.file(file);
     std::uint32_t start = 0;
     if (!check_input(src.text(), file, diags, limits, start)) return out;
     detail::ParseState st(sources, file, diags, limits);
     run<grammar::stored_definition>(st, start);
-    for (detail::Value& v : st.values) {
-        if (auto* w = std::get_if<detail::Within>(&v)) {
+    for (detail::Value &v : st.values) {
+        if (auto *w = std::get_if<detail::Within>(&v)) {
             out.has_within = true;
             out.within = std::move(w->names);
-        } else if (auto* f = std::get_if<detail::Flag>(&v); f && f->kw == detail::Kw::Final) {
-            out.class_final.push_back(true);  // the class follows
-        } else if (auto* c = std::get_if<detail::ClassDefV>(&v)) {
+        } else if (auto *f = std::get_if<detail::Flag>(&v); f && f->kw == detail::Kw::Final) {
+            out.class_final.push_back(true); // the class follows
+        } else if (auto *c = std::get_if<detail::ClassDefV>(&v)) {
             if (out.class_final.size() < out.classes.size() + 1) out.class_final.push_back(false);
             out.classes.push_back(std::move(c->def));
         }
@@ -494,17 +520,17 @@ ast::StoredDefinition parse_file(const SourceManager& sources, std::uint32_t fil
     return out;
 }
 
-ast::ExprPtr parse_expression(const SourceManager& sources, std::uint32_t file, Diagnostics& diags,
-                              const ParseLimits& limits) {
-    const SourceFile& src = sources.file(file);
+ast::ExprPtr parse_expression(const SourceManager &sources, std::uint32_t file, Diagnostics &diags,
+                              const ParseLimits &limits) {
+    const SourceFile &src = sources.file(file);
     std::uint32_t start = 0;
     if (!check_input(src.text(), file, diags, limits, start)) return nullptr;
     detail::ParseState st(sources, file, diags, limits);
     const std::size_t errors = diags.error_count();
     if (!run<grammar::expression_input>(st, start) || diags.error_count() != errors) return nullptr;
-    for (detail::Value& v : st.values)
-        if (auto* e = std::get_if<ast::ExprPtr>(&v)) return std::move(*e);
+    for (detail::Value &v : st.values)
+        if (auto *e = std::get_if<ast::ExprPtr>(&v)) return std::move(*e);
     return nullptr;
 }
 
-}  // namespace lbrm::syntax
+} // namespace lbrm::syntax

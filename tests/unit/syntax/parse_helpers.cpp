@@ -4,7 +4,7 @@ namespace lbrm::syntax::test {
 
 namespace {
 
-const char* op_text(ast::Op op) {
+const char *op_text(ast::Op op) {
     using ast::Op;
     switch (op) {
     case Op::Neg: return "-";
@@ -32,7 +32,7 @@ const char* op_text(ast::Op op) {
     return "?";
 }
 
-std::string show_ref(const ast::ComponentRef& r) {
+std::string show_ref(const ast::ComponentRef &r) {
     std::string s = r.global ? "." : "";
     for (std::size_t i = 0; i < r.parts.size(); ++i) {
         if (i) s += ".";
@@ -47,13 +47,14 @@ std::string show_ref(const ast::ComponentRef& r) {
     return s;
 }
 
-std::string list(const std::vector<ast::ExprPtr>& xs) {
+std::string list(const std::vector<ast::ExprPtr> &xs) {
     std::string s;
-    for (std::size_t i = 0; i < xs.size(); ++i) s += (i ? ", " : "") + show(xs[i]);
+    for (std::size_t i = 0; i < xs.size(); ++i)
+        s += (i ? ", " : "") + show(xs[i]);
     return s;
 }
 
-std::string iters(const std::vector<ast::ForIndex>& it) {
+std::string iters(const std::vector<ast::ForIndex> &it) {
     std::string s;
     for (std::size_t i = 0; i < it.size(); ++i) {
         s += (i ? ", " : "") + it[i].name.text;
@@ -62,9 +63,9 @@ std::string iters(const std::vector<ast::ForIndex>& it) {
     return s;
 }
 
-}  // namespace
+} // namespace
 
-std::string show(const ast::ExprPtr& e) {
+std::string show(const ast::ExprPtr &e) {
     if (!e) return "_";
     using K = ast::ExprKind;
     switch (e->kind) {
@@ -75,9 +76,9 @@ std::string show(const ast::ExprPtr& e) {
     case K::Ref: return show_ref(e->ref);
     case K::Call:
     case K::Function: {
-        std::string s = (e->kind == K::Function ? "function " : "") + show_ref(e->ref) + "(" +
-                        list(e->args);
-        for (const ast::NamedArg& a : e->named)
+        std::string s =
+            (e->kind == K::Function ? "function " : "") + show_ref(e->ref) + "(" + list(e->args);
+        for (const ast::NamedArg &a : e->named)
             s += (s.back() == '(' ? "" : ", ") + a.name.text + "=" + show(a.value);
         if (!e->iterators.empty()) s += " for " + iters(e->iterators);
         return s + ")";
@@ -98,7 +99,8 @@ std::string show(const ast::ExprPtr& e) {
     case K::Comprehension: return "{" + list(e->args) + " for " + iters(e->iterators) + "}";
     case K::Matrix: {
         std::string s = "[";
-        for (std::size_t i = 0; i < e->rows.size(); ++i) s += (i ? "; " : "") + list(e->rows[i]);
+        for (std::size_t i = 0; i < e->rows.size(); ++i)
+            s += (i ? "; " : "") + list(e->rows[i]);
         return s + "]";
     }
     case K::Tuple: return "(" + list(e->args) + ")";
@@ -108,4 +110,4 @@ std::string show(const ast::ExprPtr& e) {
     return "?";
 }
 
-}  // namespace lbrm::syntax::test
+} // namespace lbrm::syntax::test

@@ -19,7 +19,8 @@ struct Parsed {
 
     std::vector<std::string> codes() const {
         std::vector<std::string> out;
-        for (const Diagnostic& d : diags->all()) out.push_back(d.code);
+        for (const Diagnostic &d : diags->all())
+            out.push_back(d.code);
         return out;
     }
     std::string rendered() const {
@@ -31,10 +32,10 @@ struct Parsed {
     std::string text(Span s) const {
         return sources.file(file).text().substr(s.begin, s.end - s.begin);
     }
-    const ast::ClassDef& cls(std::size_t i = 0) const { return *def.classes.at(i); }
+    const ast::ClassDef &cls(std::size_t i = 0) const { return *def.classes.at(i); }
 };
 
-inline std::unique_ptr<Parsed> parse(const std::string& text, ParseLimits limits = {}) {
+inline std::unique_ptr<Parsed> parse(const std::string &text, ParseLimits limits = {}) {
     auto p = std::make_unique<Parsed>();
     p->file = p->sources.add("test.mo", text);
     p->diags = std::make_unique<Diagnostics>(p->sources, 100);
@@ -42,7 +43,7 @@ inline std::unique_ptr<Parsed> parse(const std::string& text, ParseLimits limits
     return p;
 }
 
-inline std::unique_ptr<Parsed> parse_expr(const std::string& text, ParseLimits limits = {}) {
+inline std::unique_ptr<Parsed> parse_expr(const std::string &text, ParseLimits limits = {}) {
     auto p = std::make_unique<Parsed>();
     p->file = p->sources.add("expr", text);
     p->diags = std::make_unique<Diagnostics>(p->sources, 100);
@@ -51,6 +52,6 @@ inline std::unique_ptr<Parsed> parse_expr(const std::string& text, ParseLimits l
 }
 
 /// Fully parenthesized form of an expression, to check precedence: `(a + (b * c))`.
-std::string show(const ast::ExprPtr& e);
+std::string show(const ast::ExprPtr &e);
 
-}  // namespace lbrm::syntax::test
+} // namespace lbrm::syntax::test

@@ -9,14 +9,14 @@ namespace ast = lbrm::ast;
 
 namespace {
 
-std::unique_ptr<lbrm::syntax::test::Parsed> ok(const std::string& text) {
+std::unique_ptr<lbrm::syntax::test::Parsed> ok(const std::string &text) {
     auto p = parse(text);
     INFO(text << "\n" << p->rendered());
     CHECK(p->diags->error_count() == 0);
     return p;
 }
 
-}  // namespace
+} // namespace
 
 TEST_CASE("a small model") {
     auto p = ok(R"(within Robots.Arms;
@@ -40,13 +40,13 @@ end Joint;
     CHECK(p->def.has_within);
     REQUIRE(p->def.within.size() == 2);
     CHECK(p->def.within[1].text == "Arms");
-    const ast::ClassDef& c = p->cls();
+    const ast::ClassDef &c = p->cls();
     CHECK(c.name.text == "Joint");
     CHECK(c.partial);
     CHECK(c.restriction == ast::Restriction::Model);
     CHECK(c.description == "a joint");
     REQUIRE(c.elements.size() == 6);
-    const ast::Element& k = *c.elements[0];
+    const ast::Element &k = *c.elements[0];
     CHECK(k.name.text == "k");
     CHECK(k.prefix.variability == ast::Variability::Parameter);
     CHECK(k.description == "stiffness");
@@ -104,12 +104,13 @@ final model Top end Top;
 )");
     REQUIRE(p->def.classes.size() == 2);
     CHECK(p->def.class_final == std::vector<bool>{false, true});
-    const ast::ClassDef& pk = p->cls();
+    const ast::ClassDef &pk = p->cls();
     CHECK(pk.restriction == ast::Restriction::Package);
     using R = ast::Restriction;
-    std::vector<R> expected = {R::Package, R::Class, R::Block, R::Connector, R::ExpandableConnector,
-                               R::Record, R::OperatorRecord, R::Type, R::Function, R::Function,
-                               R::Function, R::Model};
+    std::vector<R> expected = {
+        R::Package,  R::Class,          R::Block, R::Connector, R::ExpandableConnector,
+        R::Record,   R::OperatorRecord, R::Type,  R::Function,  R::Function,
+        R::Function, R::Model};
     REQUIRE(pk.elements.size() == expected.size());
     for (std::size_t i = 0; i < expected.size(); ++i) {
         INFO(i);
@@ -120,7 +121,7 @@ final model Top end Top;
     CHECK(pk.elements[9]->class_def->pure);
     CHECK(pk.elements[10]->class_def->impure);
     CHECK(pk.elements[11]->class_def->partial);
-    const ast::ClassDef& opr = *pk.elements[6]->class_def;
+    const ast::ClassDef &opr = *pk.elements[6]->class_def;
     REQUIRE(opr.elements.size() == 2);
     CHECK(opr.elements[0]->class_def->restriction == R::Operator);
     CHECK(opr.elements[0]->name.text == "'+'");
@@ -138,9 +139,9 @@ TEST_CASE("short class definitions, enumerations and der") {
   connector RealInput = input Real "input";
   model M2 = .Lib.M(k = 2) annotation(Icon);
 end P;)");
-    const auto& els = p->cls().elements;
+    const auto &els = p->cls().elements;
     REQUIRE(els.size() == 7);
-    const ast::ClassDef& a = *els[0]->class_def;
+    const ast::ClassDef &a = *els[0]->class_def;
     CHECK(a.form == ast::ClassDef::Form::Short);
     CHECK(a.name.text == "A");
     CHECK(a.base.parts[0].name.text == "Real");
@@ -149,7 +150,7 @@ end P;)");
     CHECK(a.mod->args[0].each);
     CHECK(a.description == "positions");
     CHECK(els[1]->class_def->short_prefix.causality == ast::Causality::Input);
-    const ast::ClassDef& e = *els[2]->class_def;
+    const ast::ClassDef &e = *els[2]->class_def;
     CHECK(e.form == ast::ClassDef::Form::Enumeration);
     REQUIRE(e.literals.size() == 3);
     CHECK(e.literals[0].description == "first");
@@ -157,7 +158,7 @@ end P;)");
     CHECK(e.description == "an enum");
     CHECK(els[3]->class_def->enum_colon);
     CHECK(els[3]->class_def->literals.empty());
-    const ast::ClassDef& d = *els[4]->class_def;
+    const ast::ClassDef &d = *els[4]->class_def;
     CHECK(d.form == ast::ClassDef::Form::Der);
     CHECK(d.restriction == ast::Restriction::Function);
     CHECK(d.base.parts[0].name.text == "f");
@@ -172,12 +173,12 @@ TEST_CASE("class extends, extends clauses and imports") {
   import D = A.B.C "renamed";
   import A.B.{C, D};
   import A.B.*;
-  extends Base(k = 1, break x, break connect(a.b, c)) annotation(IconMap(primitivesVisible = false));
+  extends Base(k = 1, break x, break connect(a.b, c)) annotation(IconMap(visible = false));
   redeclare model extends M(p = 2) "more"
     Real y;
   end M;
 end P;)");
-    const auto& els = p->cls().elements;
+    const auto &els = p->cls().elements;
     REQUIRE(els.size() == 6);
     CHECK(els[0]->kind == ast::ElementKind::Import);
     CHECK(els[0]->import_kind == ast::ImportKind::Qualified);
@@ -191,7 +192,7 @@ end P;)");
     CHECK(els[2]->import_names[1].text == "D");
     CHECK(els[3]->import_kind == ast::ImportKind::Wildcard);
     CHECK(els[3]->type.parts.size() == 2);
-    const ast::Element& ext = *els[4];
+    const ast::Element &ext = *els[4];
     CHECK(ext.kind == ast::ElementKind::Extends);
     CHECK(ext.type.parts[0].name.text == "Base");
     REQUIRE(ext.mod);
@@ -200,7 +201,7 @@ end P;)");
     CHECK(ext.mod->args[1].path[0].text == "x");
     CHECK(ext.mod->args[2].break_connect.size() == 2);
     CHECK(ext.annotation);
-    const ast::Element& ce = *els[5];
+    const ast::Element &ce = *els[5];
     CHECK(ce.redeclare);
     CHECK(ce.class_def->form == ast::ClassDef::Form::ExtendsLong);
     CHECK(ce.class_def->name.text == "M");
@@ -224,7 +225,7 @@ TEST_CASE("element prefixes, replaceable, constrainedby, conditional components"
   discrete Integer n;
   Real z[:] := {1, 2};
 end M;)");
-    const auto& els = p->cls().elements;
+    const auto &els = p->cls().elements;
     REQUIRE(els.size() == 10);
     CHECK(els[0]->inner);
     CHECK(els[0]->outer);
@@ -257,9 +258,9 @@ TEST_CASE("modifications: nested, each, final, redeclare, replaceable, break") {
       redeclare Real g = 1, redeclare each model H = K(x = 1), replaceable Real r = 2,
       redeclare replaceable package Med = W constrainedby PM, s = break);
 end M;)");
-    const ast::Element& a = *p->cls().elements.at(0);
+    const ast::Element &a = *p->cls().elements.at(0);
     REQUIRE(a.mod);
-    const auto& args = a.mod->args;
+    const auto &args = a.mod->args;
     REQUIRE(args.size() == 8);
     CHECK(args[0].path[0].text == "b");
     REQUIRE(args[0].mod);
@@ -308,7 +309,7 @@ equation
   (a, , b) = f(x);
   terminate("done");
 end M;)");
-    const auto& eqs = p->cls().equations.at(0).equations;
+    const auto &eqs = p->cls().equations.at(0).equations;
     REQUIRE(eqs.size() == 7);
     CHECK(eqs[0].kind == ast::EquationKind::Connect);
     CHECK(show(eqs[0].lhs) == "a.p");
@@ -366,11 +367,11 @@ algorithm
 initial algorithm
   t := 0;
 end F;)");
-    const ast::ClassDef& f = p->cls();
+    const ast::ClassDef &f = p->cls();
     CHECK(f.restriction == ast::Restriction::Function);
     REQUIRE(f.algorithms.size() == 2);
     CHECK(f.algorithms[1].initial);
-    const auto& st = f.algorithms[0].statements;
+    const auto &st = f.algorithms[0].statements;
     REQUIRE(st.size() == 8);
     CHECK(st[0].kind == ast::StatementKind::Assign);
     CHECK(show(st[1].lhs) == "(y, z)");
@@ -378,7 +379,7 @@ end F;)");
     CHECK(show(st[2].lhs) == "(_, z)");
     CHECK(show(st[3].lhs) == "(y)");
     CHECK(st[4].kind == ast::StatementKind::For);
-    const ast::Statement& iff = st[4].body.at(0);
+    const ast::Statement &iff = st[4].body.at(0);
     CHECK(iff.kind == ast::StatementKind::If);
     REQUIRE(iff.branches.size() == 3);
     CHECK(iff.branches[0].body[0].kind == ast::StatementKind::Break);
@@ -402,7 +403,7 @@ external "C" y = c_f(x, 2) annotation(Library = "m");
 end f;
 model Empty
 end Empty;)");
-    const ast::ClassDef& f = p->cls();
+    const ast::ClassDef &f = p->cls();
     CHECK(f.description == "a function");
     CHECK(f.has_external);
     CHECK(p->text(f.external_span).rfind("external \"C\"", 0) == 0);

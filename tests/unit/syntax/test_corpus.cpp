@@ -17,17 +17,16 @@ namespace fs = std::filesystem;
 namespace {
 
 // Compliance test models with shouldPass=false whose error is in the syntax (read one by one).
-const std::set<std::string> intended_syntax_errors = {
-};
+const std::set<std::string> intended_syntax_errors = {};
 
-std::string read(const fs::path& p) {
+std::string read(const fs::path &p) {
     std::ifstream in(p, std::ios::binary);
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();
 }
 
-}  // namespace
+} // namespace
 
 TEST_CASE("every compliance suite and MSL file parses") {
     const fs::path shared = LBRM_SHARED_DIR;
@@ -36,17 +35,17 @@ TEST_CASE("every compliance suite and MSL file parses") {
     std::size_t files = 0, bytes = 0;
     std::chrono::duration<double> total{0};
     std::set<std::string> failed_intended;
-    for (const fs::path& root : roots) {
+    for (const fs::path &root : roots) {
         if (!fs::exists(root)) {
             MESSAGE("skipped: " << root << " not found");
             continue;
         }
         std::vector<fs::path> paths;
-        for (const auto& entry : fs::recursive_directory_iterator(root))
+        for (const auto &entry : fs::recursive_directory_iterator(root))
             if (entry.is_regular_file() && entry.path().extension() == ".mo")
                 paths.push_back(entry.path());
         std::sort(paths.begin(), paths.end());
-        for (const fs::path& path : paths) {
+        for (const fs::path &path : paths) {
             std::string text = read(path);
             bytes += text.size();
             lbrm::syntax::SourceManager sources;
@@ -68,9 +67,9 @@ TEST_CASE("every compliance suite and MSL file parses") {
             }
         }
     }
-    std::cout << "corpus: " << files << " files, " << bytes << " bytes parsed in "
-              << total.count() << " s\n";
+    std::cout << "corpus: " << files << " files, " << bytes << " bytes parsed in " << total.count()
+              << " s\n";
     CHECK(failed_intended.size() == intended_syntax_errors.size());
-    for (const std::string& f : intended_syntax_errors)
+    for (const std::string &f : intended_syntax_errors)
         if (!failed_intended.count(f)) FAIL_CHECK("expected a syntax error in " << f);
 }

@@ -18,23 +18,24 @@ using lbrm::syntax::test::parse_expr;
 
 namespace {
 
-std::string codes(const lbrm::syntax::test::Parsed& p) {
+std::string codes(const lbrm::syntax::test::Parsed &p) {
     std::string s;
-    for (const std::string& c : p.codes()) s += (s.empty() ? "" : " ") + c;
+    for (const std::string &c : p.codes())
+        s += (s.empty() ? "" : " ") + c;
     return s;
 }
 
 /// The first diagnostic rendered on one line: "line:col: message [code]".
-std::string first(const std::string& text, ParseLimits limits = {}) {
+std::string first(const std::string &text, ParseLimits limits = {}) {
     auto p = parse(text, limits);
     if (p->diags->all().empty()) return "no error";
-    const auto& d = p->diags->all().front();
+    const auto &d = p->diags->all().front();
     auto lc = p->sources.file(p->file).line_col(d.span.begin);
     return std::to_string(lc.line) + ":" + std::to_string(lc.column) + ": " + d.message + " [" +
            d.code + "]";
 }
 
-}  // namespace
+} // namespace
 
 TEST_CASE("the grammar has no rule that can loop without consuming input") {
     CHECK(tao::pegtl::analyze<lbrm::syntax::grammar::stored_definition>(1) == 0);
@@ -56,7 +57,7 @@ TEST_CASE("messages of the P codes") {
         auto p = parse("package P\n  model A\n    Real x;\nend P;\n");
         CHECK(codes(*p) == "P002");
         REQUIRE(p->diags->all().size() == 1);
-        const auto& d = p->diags->all()[0];
+        const auto &d = p->diags->all()[0];
         CHECK(d.message == "missing `end A;` for class `A`, found keyword `end`");
         REQUIRE(d.notes.size() == 1);
         CHECK(d.notes[0].message == "class `A` opened");
@@ -86,9 +87,10 @@ TEST_CASE("messages of the P codes") {
     CHECK(first("model M Real x = 1 $ 2; end M;") ==
           "1:20: invalid character `$` in the source [P007]");
     // P014, P015, P016, P017, P018, P020, P021
-    CHECK(first("model M String s = \"a\\qb\"; end M;") ==
-          "1:22: invalid escape sequence `\\q` in a string; valid are \\' \\\" \\? \\\\ \\a \\b \\f "
-          "\\n \\r \\t \\v [P014]");
+    CHECK(
+        first("model M String s = \"a\\qb\"; end M;") ==
+        "1:22: invalid escape sequence `\\q` in a string; valid are \\' \\\" \\? \\\\ \\a \\b \\f "
+        "\\n \\r \\t \\v [P014]");
     CHECK(first("model M Integer i = 9223372036854775808; end M;") ==
           "1:21: integer literal `9223372036854775808` is too large (the largest Integer is "
           "9223372036854775807); write `9223372036854775808.0` for a Real [P015]");
@@ -141,17 +143,18 @@ TEST_CASE("messages of the limit and input codes") {
 TEST_CASE("UTF-8 validation follows RFC 3629") {
     using lbrm::syntax::first_invalid_utf8;
     CHECK(first_invalid_utf8("plain") == 5);
-    CHECK(first_invalid_utf8("\xE2\x82\xAC \xF0\x9F\x98\x80") == 8);  // euro sign, emoji
-    CHECK(first_invalid_utf8("a\xC0\xAF") == 1);                       // overlong
-    CHECK(first_invalid_utf8("ab\xED\xA0\x80") == 2);                  // surrogate
-    CHECK(first_invalid_utf8("\xF4\x90\x80\x80") == 0);                // above U+10FFFF
-    CHECK(first_invalid_utf8("x\xE2\x82") == 1);                       // truncated
-    CHECK(first_invalid_utf8("\x80") == 0);                            // lone continuation
+    CHECK(first_invalid_utf8("\xE2\x82\xAC \xF0\x9F\x98\x80") == 8); // euro sign, emoji
+    CHECK(first_invalid_utf8("a\xC0\xAF") == 1);                     // overlong
+    CHECK(first_invalid_utf8("ab\xED\xA0\x80") == 2);                // surrogate
+    CHECK(first_invalid_utf8("\xF4\x90\x80\x80") == 0);              // above U+10FFFF
+    CHECK(first_invalid_utf8("x\xE2\x82") == 1);                     // truncated
+    CHECK(first_invalid_utf8("\x80") == 0);                          // lone continuation
 }
 
 TEST_CASE("a binary file gives one error") {
     std::string bin;
-    for (int i = 0; i < 4096; ++i) bin += static_cast<char>((i * 7919) & 0xFF);
+    for (int i = 0; i < 4096; ++i)
+        bin += static_cast<char>((i * 7919) & 0xFF);
     auto p = parse(bin);
     CHECK(p->diags->error_count() == 1);
     CHECK((p->codes()[0] == "P008" || p->codes()[0] == "P009"));
@@ -174,11 +177,11 @@ end N;
 )");
     CHECK(codes(*p) == "P001 P001 P001 P001 P001");
     std::vector<std::uint32_t> lines;
-    for (const auto& d : p->diags->all())
+    for (const auto &d : p->diags->all())
         lines.push_back(p->sources.file(p->file).line_col(d.span.begin).line);
     CHECK(lines == std::vector<std::uint32_t>{2, 4, 5, 7, 9});
     REQUIRE(p->def.classes.size() == 2);
-    CHECK(p->def.classes[0]->equations.at(0).equations.size() == 1);  // y = 2
+    CHECK(p->def.classes[0]->equations.at(0).equations.size() == 1); // y = 2
     CHECK(p->def.classes[1]->elements.size() == 1);
 }
 
@@ -197,7 +200,7 @@ equation
 end M;
 )");
     CHECK(codes(*p) == "P001 P001");
-    const auto& eqs = p->def.classes.at(0)->equations.at(0).equations;
+    const auto &eqs = p->def.classes.at(0)->equations.at(0).equations;
     REQUIRE(eqs.size() == 2);
     CHECK(eqs[0].kind == lbrm::ast::EquationKind::For);
     CHECK(eqs[1].kind == lbrm::ast::EquationKind::Equal);
@@ -218,7 +221,8 @@ TEST_CASE("recovery at the top level and stray ends") {
 
 TEST_CASE("the diagnostics cap holds") {
     std::string text = "model M\n";
-    for (int i = 0; i < 500; ++i) text += "  Real x" + std::to_string(i) + " = ;\n";
+    for (int i = 0; i < 500; ++i)
+        text += "  Real x" + std::to_string(i) + " = ;\n";
     text += "end M;\n";
     lbrm::syntax::SourceManager sources;
     auto file = sources.add("t.mo", text);
@@ -237,7 +241,8 @@ TEST_CASE("every P code in the registry is exercised by this file") {
     std::string s((std::istreambuf_iterator<char>(self)), {});
     std::regex code("DIAG\\((P\\d\\d\\d)");
     std::size_t n = 0;
-    for (auto it = std::sregex_iterator(r.begin(), r.end(), code); it != std::sregex_iterator(); ++it) {
+    for (auto it = std::sregex_iterator(r.begin(), r.end(), code); it != std::sregex_iterator();
+         ++it) {
         std::string c = (*it)[1];
         ++n;
         INFO(c);

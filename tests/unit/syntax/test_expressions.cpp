@@ -8,21 +8,21 @@ using lbrm::syntax::test::show;
 
 namespace {
 
-std::string e(const std::string& text) {
+std::string e(const std::string &text) {
     auto p = parse_expr(text);
     INFO(text << "\n" << p->rendered());
     CHECK(p->diags->error_count() == 0);
     return show(p->expr);
 }
 
-std::string error_code(const std::string& text) {
+std::string error_code(const std::string &text) {
     auto p = parse_expr(text);
     INFO(text << "\n" << p->rendered());
     CHECK(p->expr == nullptr);
     return p->diags->all().empty() ? std::string("none") : p->diags->all().front().code;
 }
 
-}  // namespace
+} // namespace
 
 TEST_CASE("precedence of arithmetic operators") {
     CHECK(e("a + b * c") == "(a + (b * c))");
@@ -86,7 +86,7 @@ TEST_CASE("literals") {
     REQUIRE(p->expr);
     CHECK(p->expr->kind == lbrm::ast::ExprKind::Integer);
     CHECK(p->expr->integer == 1);
-    for (const char* real : {"1.0", "1e3", "1.", "2.5E-3", "1.e2"}) {
+    for (const char *real : {"1.0", "1e3", "1.", "2.5E-3", "1.e2"}) {
         auto q = parse_expr(real);
         REQUIRE(q->expr);
         CHECK(q->expr->kind == lbrm::ast::ExprKind::Real);

@@ -19,13 +19,14 @@ std::string parens(std::size_t depth) {
 }
 
 /// The codes of the diagnostics, space separated.
-std::string codes_of(const lbrm::syntax::test::Parsed& p) {
+std::string codes_of(const lbrm::syntax::test::Parsed &p) {
     std::string s;
-    for (const std::string& c : p.codes()) s += (s.empty() ? "" : " ") + c;
+    for (const std::string &c : p.codes())
+        s += (s.empty() ? "" : " ") + c;
     return s;
 }
 
-}  // namespace
+} // namespace
 
 TEST_CASE("nesting depth: exactly the limit is accepted, one more is an error") {
     ParseLimits limits;
@@ -45,16 +46,18 @@ TEST_CASE("nesting depth: exactly the limit is accepted, one more is an error") 
 }
 
 TEST_CASE("nesting 100,000 deep is one error, not a stack overflow") {
-    for (const char* open : {"(", "[", "{", "if c then "}) {
+    for (const char *open : {"(", "[", "{", "if c then "}) {
         std::string text = "model M Real y = ";
-        for (int i = 0; i < 100000; ++i) text += open;
+        for (int i = 0; i < 100000; ++i)
+            text += open;
         text += "; end M;";
         auto p = parse(text);
         INFO(open);
         CHECK(codes_of(*p) == "P013");
     }
     std::string classes;
-    for (int i = 0; i < 100000; ++i) classes += "model M" + std::to_string(i) + " ";
+    for (int i = 0; i < 100000; ++i)
+        classes += "model M" + std::to_string(i) + " ";
     auto p = parse(classes);
     REQUIRE(p->diags->error_count() >= 1);
     CHECK(p->codes().front() == "P013");
@@ -69,21 +72,24 @@ TEST_CASE("the default nesting limit is reachable without exhausting the stack")
     INFO(d->rendered());
     CHECK(d->diags->error_count() == 0);
     std::string ifs = "model M Real y = ";
-    for (std::size_t i = 0; i + 1 < limits.max_nesting; ++i) ifs += "if c then ";
+    for (std::size_t i = 0; i + 1 < limits.max_nesting; ++i)
+        ifs += "if c then ";
     ifs += "1";
-    for (std::size_t i = 0; i + 1 < limits.max_nesting; ++i) ifs += " else 2";
+    for (std::size_t i = 0; i + 1 < limits.max_nesting; ++i)
+        ifs += " else 2";
     CHECK(parse(ifs + "; end M;", limits)->diags->error_count() == 0);
 }
 
 TEST_CASE("expression depth: long operator chains are bounded") {
     ParseLimits limits;
     limits.max_expression_depth = 100;
-    auto chain = [](int terms, const char* op) {
+    auto chain = [](int terms, const char *op) {
         std::string s = "x";
-        for (int i = 1; i < terms; ++i) s += std::string(" ") + op + " x";
+        for (int i = 1; i < terms; ++i)
+            s += std::string(" ") + op + " x";
         return s;
     };
-    CHECK(parse_expr(chain(101, "+"), limits)->diags->error_count() == 0);  // 100 operators
+    CHECK(parse_expr(chain(101, "+"), limits)->diags->error_count() == 0); // 100 operators
     auto over = parse_expr(chain(102, "+"), limits);
     CHECK(codes_of(*over) == "P013");
     CHECK(over->rendered().find("max_expression_depth") != std::string::npos);
@@ -92,9 +98,11 @@ TEST_CASE("expression depth: long operator chains are bounded") {
     CHECK(codes_of(*parse_expr(chain(102, "or"), limits)) == "P013");
     // brackets count too: 50 operators inside 50 calls
     std::string nested;
-    for (int i = 0; i < 50; ++i) nested += "f(";
+    for (int i = 0; i < 50; ++i)
+        nested += "f(";
     nested += chain(51, "-");
-    for (int i = 0; i < 50; ++i) nested += ")";
+    for (int i = 0; i < 50; ++i)
+        nested += ")";
     CHECK(parse_expr(nested, limits)->diags->error_count() == 0);
     CHECK(codes_of(*parse_expr("f(" + nested + ")", limits)) == "P013");
     // the default limit: a 1,000,000-term sum is one error, and nothing deep is built

@@ -15,8 +15,8 @@ std::string generated_model(int n) {
     std::string s = "model Big \"generated\"\n";
     s.reserve(static_cast<std::size_t>(n) * 110);
     for (int i = 0; i < n; ++i)
-        s += "  parameter Real p" + std::to_string(i) + "(unit = \"m\", start = 1.5) = " +
-             std::to_string(i) + " * 2.5e-3 \"parameter\";\n";
+        s += "  parameter Real p" + std::to_string(i) +
+             "(unit = \"m\", start = 1.5) = " + std::to_string(i) + " * 2.5e-3 \"parameter\";\n";
     s += "equation\n";
     for (int i = 0; i < n; ++i) {
         std::string k = std::to_string(i);
@@ -27,7 +27,7 @@ std::string generated_model(int n) {
 }
 
 /// CPU seconds of the parse (user + system: the page faults of building the AST count).
-double seconds(const std::string& text, std::size_t& elements, std::size_t& equations) {
+double seconds(const std::string &text, std::size_t &elements, std::size_t &equations) {
     lbrm::syntax::SourceManager sources;
     auto file = sources.add("big.mo", text);
     lbrm::syntax::Diagnostics diags(sources);
@@ -41,7 +41,7 @@ double seconds(const std::string& text, std::size_t& elements, std::size_t& equa
     return dt;
 }
 
-}  // namespace
+} // namespace
 
 TEST_CASE("parse time of 10,000 and 100,000 declarations and equations") {
     std::size_t elements = 0, equations = 0;
