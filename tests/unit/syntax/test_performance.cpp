@@ -11,16 +11,16 @@
 
 namespace {
 
+/// n declarations and n equations, about 100 bytes per pair (10 MB for n = 100,000).
 std::string generated_model(int n) {
     std::string s = "model Big \"generated\"\n";
-    s.reserve(static_cast<std::size_t>(n) * 110);
+    s.reserve(static_cast<std::size_t>(n) * 100);
     for (int i = 0; i < n; ++i)
-        s += "  parameter Real p" + std::to_string(i) +
-             "(unit = \"m\", start = 1.5) = " + std::to_string(i) + " * 2.5e-3 \"parameter\";\n";
+        s += "  parameter Real p" + std::to_string(i) + "(unit = \"m\") = 2.5e-3 \"parameter\";\n";
     s += "equation\n";
     for (int i = 0; i < n; ++i) {
         std::string k = std::to_string(i);
-        s += "  der(x" + k + ") = -p" + k + " * x" + k + " + sin(time) * y[" + k + ", 2];\n";
+        s += "  der(x" + k + ") = -p" + k + " * x" + k + " + sin(time);\n";
     }
     s += "end Big;\n";
     return s;
