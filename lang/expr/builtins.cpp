@@ -515,7 +515,10 @@ std::optional<Value> Evaluator::builtin(const Expr& e) {
             lead.push_back(*n);
             total *= *n;
             if (total > limits_.max_array_elements) {
-                check_elements(std::numeric_limits<std::int64_t>::max(), e.span);
+                check_elements(total > std::numeric_limits<std::int64_t>::max()
+                                   ? std::numeric_limits<std::int64_t>::max()
+                                   : static_cast<std::int64_t>(total),
+                               e.span);
                 return std::nullopt;
             }
         }
@@ -712,7 +715,10 @@ std::optional<Value> Evaluator::builtin(const Expr& e) {
     case Builtin::Terminate: {
         auto m = arg(0);
         if (!m) return std::nullopt;
-        error("S227", e.span, fmt::format("terminate called: {}", describe(*m)));
+        error("S227", e.span,
+              fmt::format("terminate called: {}", m->type == ScalarType::String && m->is_scalar()
+                                                      ? m->as_string()
+                                                      : describe(*m)));
         return std::nullopt;
     }
     case Builtin::None: break;

@@ -585,7 +585,10 @@ std::optional<Value> Evaluator::range(const Expr& e) {
         Int128 count = (span_len >= 0) == (s > 0) || span_len == 0 ? span_len / s + 1 : 0;
         if (count < 0) count = 0;
         if (count > limits_.max_array_elements) {
-            check_elements(std::numeric_limits<std::int64_t>::max(), e.span);
+            check_elements(count > std::numeric_limits<std::int64_t>::max()
+                               ? std::numeric_limits<std::int64_t>::max()
+                               : static_cast<std::int64_t>(count),
+                           e.span);
             return std::nullopt;
         }
         r.type = ScalarType::Integer;
@@ -604,7 +607,9 @@ std::optional<Value> Evaluator::range(const Expr& e) {
     double q = (hi - lo) / s;
     double n = q < 0 ? -1 : std::floor(q + 1e-10 * std::max(1.0, std::abs(q)));
     if (!std::isfinite(n) || n + 1 > static_cast<double>(limits_.max_array_elements)) {
-        check_elements(std::numeric_limits<std::int64_t>::max(), e.span);
+        check_elements(n + 1 < 9e18 ? static_cast<std::int64_t>(n + 1)
+                                    : std::numeric_limits<std::int64_t>::max(),
+                       e.span);
         return std::nullopt;
     }
     r.type = ScalarType::Real;

@@ -147,7 +147,8 @@ TEST_CASE("ranges") {
     CHECK(r.show(range(I(1), I(0), I(3))) == "error S214: range step is zero");
     EvalLimits small;
     small.max_array_elements = 100;
-    CHECK(r.show(range(I(1), nullptr, I(1000)), small).starts_with("error S230"));
+    CHECK(r.show(range(I(1), nullptr, I(1000)), small) ==
+          "error S230: array of 1000 elements exceeds the array element limit (100)");
     CHECK(r.show(range(I(1), nullptr, I(INT64_MAX))).starts_with("error S230"));
 }
 
@@ -240,7 +241,7 @@ TEST_CASE("assert and terminate at compile time") {
     CHECK(r.show(fn(Builtin::Assert, {B(true), S("m")})) == "true");
     CHECK(r.show(fn(Builtin::Assert, {B(false), S("too big")})) ==
           "error S226: assertion failed: too big");
-    CHECK(r.show(fn(Builtin::Terminate, {S("done")})) == "error S227: terminate called: \"done\"");
+    CHECK(r.show(fn(Builtin::Terminate, {S("done")})) == "error S227: terminate called: done");
 }
 
 TEST_CASE("is_constant_structure") {
