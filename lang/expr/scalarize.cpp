@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include <functional>
+#include <unordered_map>
 
 namespace lbrm::expr {
 
@@ -49,25 +50,41 @@ std::vector<std::int64_t> strides_of(const std::vector<std::int64_t>& dims) {
     return st;
 }
 
-ExprPtr substitute(const ExprPtr& e, std::int32_t slot, const ExprPtr& by) {
-    if (!e) return e;
-    if (e->kind == ExprKind::Iterator && e->index == slot) return by;
-    bool changed = false;
-    std::vector<ExprPtr> args;
-    for (const ExprPtr& a : e->args) {
-        args.push_back(substitute(a, slot, by));
-        changed |= args.back() != a;
-    }
-    return changed ? with_args(*e, std::move(args)) : e;
-}
-
 bool is_literal(const ExprPtr& e) { return e && e->kind == ExprKind::Constant && e->value; }
+
+// The caller's evaluator, with the iterators of the reductions being unrolled bound to their
+// current values (so subscripts like `x[i]` evaluate without rewriting the body per iteration).
+class BoundEval : public EvalContext {
+public:
+    BoundEval(EvalContext& outer, const std::unordered_map<std::int32_t, ExprPtr>& bound)
+        : outer_(outer), bound_(bound) {}
+    std::optional<Value> variable(std::int32_t index, Span use) override {
+        bool was = outer_.quiet();
+        outer_.set_quiet(quiet());
+        auto v = outer_.variable(index, use);
+        outer_.set_quiet(was);
+        return v;
+    }
+    const std::vector<flat::Function>& functions() const override { return outer_.functions(); }
+    const std::vector<flat::EnumType>& enums() const override { return outer_.enums(); }
+    std::optional<double> time() const override { return outer_.time(); }
+    std::optional<Value> iterator(std::int32_t slot) const override {
+        auto it = bound_.find(slot);
+        if (it == bound_.end()) return outer_.iterator(slot);
+        if (const Value* v = constant_value(*it->second)) return *v;
+        return std::nullopt;
+    }
+
+private:
+    EvalContext& outer_;
+    const std::unordered_map<std::int32_t, ExprPtr>& bound_;
+};
 
 class Scalarizer {
 public:
     Scalarizer(TypeContext& types, EvalContext& eval, syntax::Diagnostics& diags,
                const ScalarizeLimits& limits)
-        : types_(types), eval_(eval), diags_(diags), limits_(limits) {}
+        : types_(types), eval_(eval, bound_), diags_(diags), limits_(limits) {}
 
     std::optional<Shaped> expand(const Expr& e);
     ExprPtr rebuild(const Shaped& s, Span span, bool keep_opaque);
@@ -129,7 +146,8 @@ private:
     }
 
     TypeContext& types_;
-    EvalContext& eval_;
+    std::unordered_map<std::int32_t, ExprPtr> bound_;  // iterator slot -> current value
+    BoundEval eval_;
     syntax::Diagnostics& diags_;
     const ScalarizeLimits& limits_;
 };
@@ -237,9 +255,13 @@ std::optional<Shaped> Scalarizer::expand(const Expr& e) {
             s.elems.push_back(expr::constant(v.element(i), e.span));
         return s;
     }
+    case ExprKind::Iterator: {
+        auto it = bound_.find(e.index);
+        if (it != bound_.end()) return expand(*it->second);
+        return scalar(std::make_shared<Expr>(e));
+    }
     case ExprKind::Var:
-    case ExprKind::Time:
-    case ExprKind::Iterator: return scalar(std::make_shared<Expr>(e));
+    case ExprKind::Time: return scalar(std::make_shared<Expr>(e));
     case ExprKind::Local: {
         auto t = types_.local(e.index);
         if (t && !t->is_scalar()) {
@@ -470,6 +492,24 @@ build:
 
 std::optional<Shaped> Scalarizer::index_expr(const Expr& e) {
     if (e.args.empty()) return none("S200", e.span, "malformed subscript expression");
+    // `{x1, x2, ...}[k, ...]`: descend into element k without expanding the others, so that
+    // `sum(x[i] for i in 1:n)` stays linear in n
+    if (e.args[0] && e.args[0]->kind == ExprKind::Array && e.args.size() >= 2 && e.args[1] &&
+        e.args[1]->kind != ExprKind::Colon) {
+        auto v = known_value(*e.args[1], "subscript");
+        if (!v) return std::nullopt;
+        if (v->is_scalar() && v->type != ScalarType::Real && v->type != ScalarType::String) {
+            std::int64_t k = v->ints[0] + (v->type == ScalarType::Boolean ? 1 : 0);
+            auto size = static_cast<std::int64_t>(e.args[0]->args.size());
+            if (k < 1 || k > size)
+                return none("S223", e.args[1]->span,
+                            fmt::format("index {} is out of bounds for size {}", k, size));
+            const ExprPtr& elem = e.args[0]->args[static_cast<std::size_t>(k - 1)];
+            if (e.args.size() == 2) return expand(elem, e.span);
+            std::vector<ExprPtr> rest(e.args.begin() + 2, e.args.end());
+            return expand(*index(elem, std::move(rest), e.span));
+        }
+    }
     auto base = expand(e.args[0], e.span);
     if (!base) return std::nullopt;
     std::size_t nsubs = e.args.size() - 1;
@@ -544,14 +584,20 @@ std::optional<Shaped> Scalarizer::reduction(const Expr& e) {
     std::vector<Shaped> items;
     bool ok = true;
     std::int64_t produced = 0;
-    auto loop = [&](auto& self, std::size_t level, const ExprPtr& body) -> void {
+    // bind each iterator in turn (saving an enclosing binding of the same slot)
+    std::vector<std::optional<ExprPtr>> saved(niter);
+    for (std::size_t k = 0; k < niter; ++k) {
+        auto it = bound_.find(e.index + static_cast<std::int32_t>(k));
+        if (it != bound_.end()) saved[k] = it->second;
+    }
+    auto loop = [&](auto& self, std::size_t level) -> void {
         if (!ok) return;
         if (level == niter) {
             if (++produced > limits_.max_elements) {
                 ok = check_count(produced, e.span);
                 return;
             }
-            auto s = expand(body, e.span);
+            auto s = expand(*e.args[0]);
             if (!s) {
                 ok = false;
                 return;
@@ -561,9 +607,19 @@ std::optional<Shaped> Scalarizer::reduction(const Expr& e) {
         }
         std::size_t k = niter - 1 - level;  // the last iterator is the outermost
         auto slot = e.index + static_cast<std::int32_t>(k);
-        for (const ExprPtr& v : values[k]) self(self, level + 1, substitute(body, slot, v));
+        for (const ExprPtr& v : values[k]) {
+            bound_[slot] = v;
+            self(self, level + 1);
+        }
     };
-    loop(loop, 0, e.args[0]);
+    loop(loop, 0);
+    for (std::size_t k = 0; k < niter; ++k) {
+        auto slot = e.index + static_cast<std::int32_t>(k);
+        if (saved[k])
+            bound_[slot] = *saved[k];
+        else
+            bound_.erase(slot);
+    }
     if (!ok) return std::nullopt;
     if (e.builtin == Builtin::ArrayCtor) {
         std::vector<std::int64_t> outer;

@@ -203,3 +203,24 @@ TEST_CASE("array-valued function calls stay calls; elements become Index nodes")
     CHECK(r.diags.all().back().message == "array equation sizes differ: `Real[3]` = `Real[2]`");
     CHECK(r.diags.all().back().code == "S240");
 }
+
+TEST_CASE("scalarization stays linear on long vectors") {
+    Run r;
+    const int n = 20000;
+    std::vector<ExprPtr> xs, ys;
+    for (int i = 0; i < n; ++i) {
+        xs.push_back(var(i));
+        ys.push_back(var(n + i));
+    }
+    auto x = arr(xs), y = arr(ys);
+    ExprPtr s = scalarize(bin(Op::Add, x, bin(Op::Mul, R(2), y)), r.ctx, r.ctx, r.diags);
+    REQUIRE(s);
+    CHECK(array_shape(*s) == std::vector<std::int64_t>{n});
+    // sum(x[i] * y[i] for i in 1:n) picks elements without expanding x and y each time
+    auto i0 = iterator(0);
+    s = scalarize(reduction(Builtin::Sum, bin(Op::Mul, index(x, {i0}), index(y, {i0})), 0,
+                            {range(I(1), nullptr, I(n))}),
+                  r.ctx, r.ctx, r.diags);
+    REQUIRE(s);
+    CHECK(array_shape(*s).empty());
+}
