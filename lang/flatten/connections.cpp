@@ -161,6 +161,15 @@ void Flattener::build_connections() {
                         skip = true;  // a disabled component's connections vanish (4.4.5)
                         return;
                     }
+                    if (k == 1 && !outside[s] &&
+                        !(node->cls && (is_connector_class(node->cls) || node->in_connector))) {
+                        // 9.1: `c` or `m.c`, with c a connector
+                        diags.error("F013", a->span,
+                                    "a connect argument must be a connector `c` or a connector "
+                                    "of a component `m.c`");
+                        failed = true;
+                        return;
+                    }
                     const auto& subs = ref.parts[k].subscripts;
                     std::vector<std::vector<std::int64_t>> sel;
                     if (node->kind == InstKind::Array || node->kind == InstKind::Scalar) {
@@ -313,6 +322,13 @@ void Flattener::build_connections() {
                     mismatch(fmt::format("{} is a flow variable on one side only", nm));
                     break;
                 }
+                ast::Causality ca = var_node[static_cast<std::size_t>(l.var)]->prefix.causality;
+                ast::Causality cb =
+                    var_node[static_cast<std::size_t>(it->second)]->prefix.causality;
+                if (!va.is_flow && ((ca == ast::Causality::None) != (cb == ast::Causality::None))) {
+                    mismatch(fmt::format("{} is an input/output on one side only", nm));
+                    break;
+                }
                 bool num_a = va.type == flat::ScalarType::Real || va.type == flat::ScalarType::Integer;
                 if (va.type != vb.type && !(num_a && false)) {
                     mismatch(fmt::format("{} has different types", nm));
@@ -348,6 +364,23 @@ void Flattener::build_connections() {
         auto var_of = [](std::size_t n) { return static_cast<std::int32_t>(n / 2); };
         const flat::Variable& v0 = model.variables[static_cast<std::size_t>(var_of(set[0]))];
         if (!v0.is_flow) {
+            // 9.3: at most one source (an inside output or an outside input) per set
+            std::vector<std::int32_t> sources;
+            for (std::size_t n : set) {
+                Instance* node = var_node[static_cast<std::size_t>(var_of(n))];
+                bool out_side = n % 2 == 1;
+                ast::Causality c = node->prefix.causality;
+                if ((out_side && c == ast::Causality::Input) ||
+                    (!out_side && c == ast::Causality::Output))
+                    sources.push_back(var_of(n));
+            }
+            if (sources.size() > 1) {
+                diags.error("F013", model.variables[static_cast<std::size_t>(sources[1])].span,
+                            fmt::format("connection set has more than one source: `{}` and `{}`",
+                                        model.variables[static_cast<std::size_t>(sources[0])].name,
+                                        model.variables[static_cast<std::size_t>(sources[1])].name));
+                return;
+            }
             // potentials: all equal to the first (skip the same variable met on both sides)
             std::int32_t a = var_of(set[0]);
             for (std::size_t k = 1; k < set.size(); ++k) {

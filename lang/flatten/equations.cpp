@@ -196,6 +196,12 @@ void Flattener::translate_equation(const ast::Equation& eq, TranslateCtx& ctx,
             diags.error("F010", eq.span, "connect inside a when-equation");
             return;
         }
+        if (ctx.in_dynamic_if) {
+            diags.error("F012", eq.span,
+                        "connect inside an if-equation whose condition is not a parameter "
+                        "expression");
+            return;
+        }
         PendingConnect pc;
         pc.eq = &eq;
         pc.env = ctx.env;
@@ -261,7 +267,10 @@ void Flattener::translate_equation(const ast::Equation& eq, TranslateCtx& ctx,
             }
             flat::EquationBranch fb;
             fb.condition = cond;
+            bool saved = ctx.in_dynamic_if;
+            ctx.in_dynamic_if = true;
             for (const auto& b : br.body) translate_equation(b, ctx, fb.body, initial);
+            ctx.in_dynamic_if = saved;
             kept.push_back(std::move(fb));
         }
         if (kept.empty()) return;

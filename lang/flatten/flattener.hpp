@@ -53,6 +53,7 @@ struct TranslateCtx {
     /// sizes for `end` in the subscripts being translated (innermost last)
     std::vector<std::int64_t> end_values;
     bool in_when = false;
+    bool in_dynamic_if = false;  ///< inside an if-equation with a non-parameter condition
     bool in_function = false;
 };
 

@@ -98,7 +98,11 @@ bool Flattener::class_ok_for_instance(ClassNode* cls, syntax::Span where) {
         if (cls->def) diags.note(cls->def->name.span, "declared partial");
         return false;
     }
-    if (cls->has_unsupported) return false;
+    if (cls->has_unsupported) {
+        if (cls->enum_node && cls->enum_node->def && cls->enum_node->def->enum_colon)
+            diags.error("S001", where, "unsupported: enumeration(:)");
+        return false;
+    }
     return true;
 }
 
@@ -245,20 +249,8 @@ void Flattener::resolve_outer(Instance* node) {
 
 namespace {
 
-/// True when every public component of `base` exists in `derived` (the essentials of 6.4).
 bool is_subtype(sema::ClassTree& tree, ClassNode* derived, ClassNode* base) {
-    if (!derived || !base) return true;
-    if (derived == base) return true;
-    if (base->builtin != BuiltinType::None || derived->builtin != BuiltinType::None)
-        return base->builtin == derived->builtin;
-    tree.elaborate(derived);
-    tree.elaborate(base);
-    for (const auto& e : base->elements) {
-        if (e.is_class || e.visibility != ast::Visibility::Public || !e.element) continue;
-        const ElementEntry* d = derived->find_local(e.name);
-        if (!d || d->is_class) return false;
-    }
-    return true;
+    return tree.is_subtype(derived, base);
 }
 
 }  // namespace
@@ -284,6 +276,16 @@ bool Flattener::check_prefixes(Instance* node, const ast::Element* el) {
                                     node->name, kind_name(), cls->name));
             return false;
         }
+    }
+    if (cls->builtin == BuiltinType::None && is_connector_class(cls) &&
+        (p.variability == ast::Variability::Parameter ||
+         p.variability == ast::Variability::Constant)) {
+        diags.error("S035", el->span,
+                    fmt::format("prefix `{}` is not allowed on connector `{}`",
+                                p.variability == ast::Variability::Parameter ? "parameter"
+                                                                             : "constant",
+                                node->name));
+        return false;
     }
     if (p.connector == ast::ConnectorKind::Flow) {
         if (cls->builtin != BuiltinType::None && cls->builtin != BuiltinType::Real) {
@@ -385,8 +387,24 @@ bool Flattener::expand(Instance* node) {
     ClassNode* scope = node->entry->scope;
     ModPtr mod = node->mod;
     Env redecl_env;
+    if (el->replaceable && el->constrainedby && !(mod && mod->redeclare)) {
+        ClassNode* own = tree.lookup_class(scope, el->type, false);
+        ClassNode* constraining = tree.lookup_class(scope, el->constrainedby->type, false);
+        if (own && constraining && !is_subtype(tree, own, constraining)) {
+            diags.error("S026", el->span,
+                        fmt::format("replaceable `{}` of class `{}` is not a subtype of its "
+                                    "constraining class `{}`",
+                                    node->name, own->name, constraining->name));
+            return fail();
+        }
+    }
     if (mod && mod->redeclare && mod->redeclare->kind == ast::ElementKind::Component) {
         const ast::Element* r = mod->redeclare;
+        if (el->prefix.variability == ast::Variability::Constant) {
+            diags.error("S025", mod->span,
+                        fmt::format("constant `{}` cannot be redeclared", node->name));
+            return fail();
+        }
         if (!el->replaceable) {
             diags.error("S025", mod->span,
                         fmt::format("`{}` is not replaceable and cannot be redeclared",
@@ -590,6 +608,7 @@ bool Flattener::expand(Instance* node) {
         return true;
     }
     if (cls->builtin != BuiltinType::None) {
+        if (cls->has_unsupported && !class_ok_for_instance(cls, el->type.span)) return fail();
         node->kind = InstKind::Scalar;
         if (cls->type_mod) node->mod = sema::merge_mods(node->mod, cls->type_mod, diags);
         scalar_total += count;

@@ -203,10 +203,57 @@ ClassNode* ClassTree::class_of(const ElementEntry& e, ClassNode* owner) {
     if (e.redeclared && e.redeclared->class_def) {
         ClassNode* p = e.redeclare_env.cls;
         me.cls = make_node(e.redeclared->class_def.get(), p);
+        const ast::Element* orig = e.element;
+        if (orig && !orig->replaceable) {
+            diags_.error("S025", e.redeclared->span,
+                         fmt::format("class `{}` is not replaceable and cannot be redeclared",
+                                     e.name));
+            diags_.note(orig->span, "declared");
+        } else if (orig && orig->final) {
+            diags_.error("S021", e.redeclared->span,
+                         fmt::format("final class `{}` cannot be redeclared", e.name));
+        } else if (orig) {
+            ClassNode* constraining =
+                orig->constrainedby ? lookup_class(e.scope, orig->constrainedby->type, false)
+                : e.class_def       ? make_node(e.class_def, e.scope)
+                                    : nullptr;
+            if (constraining && !is_subtype(me.cls, constraining)) {
+                diags_.error("S026", e.redeclared->span,
+                             fmt::format("redeclared class `{}` is not a subtype of the "
+                                         "constraining class `{}`",
+                                         me.cls->name, constraining->name));
+            }
+        }
         return me.cls;
     }
     if (e.class_def) me.cls = make_node(e.class_def, e.scope);
+    if (me.cls && e.element && e.element->constrainedby) {
+        ClassNode* constraining = lookup_class(e.scope, e.element->constrainedby->type, false);
+        if (constraining && !is_subtype(me.cls, constraining)) {
+            diags_.error("S026", e.element->span,
+                         fmt::format("replaceable class `{}` is not a subtype of its constraining "
+                                     "class `{}`",
+                                     me.cls->name, constraining->name));
+        }
+    }
     return me.cls;
+}
+
+bool ClassTree::is_subtype(ClassNode* derived, ClassNode* base) {
+    if (!derived || !base || derived == base) return true;
+    elaborate(derived);
+    elaborate(base);
+    if (base->builtin != BuiltinType::None || derived->builtin != BuiltinType::None)
+        return base->builtin == derived->builtin;
+    for (const auto& e : base->elements) {
+        if (e.is_class || e.visibility != ast::Visibility::Public || !e.element) continue;
+        const ElementEntry* d = derived->find_local(e.name);
+        if (!d || d->is_class || !d->element) return false;
+        if (d->element->dims.size() + d->element->type_dims.size() !=
+            e.element->dims.size() + e.element->type_dims.size())
+            return false;
+    }
+    return true;
 }
 
 bool ClassTree::elaborate(ClassNode* c) {
@@ -241,10 +288,7 @@ bool ClassTree::elaborate(ClassNode* c) {
                 }
                 add_entry(c, std::move(e));
             }
-            if (c->def->enum_colon) {
-                diags_.error("S001", c->def->span, "unsupported: enumeration(:)");
-                c->has_unsupported = true;
-            }
+            if (c->def->enum_colon) c->has_unsupported = true;  // reported where instantiated
             break;
         }
         case ast::ClassDef::Form::Der:
@@ -593,6 +637,17 @@ void ClassTree::elaborate_long(ClassNode* c) {
             if (const ElementEntry* old = c->find_local(e.name)) {
                 auto idx = c->name_to_element[e.name];
                 if (el.redeclare && old->inherited) {
+                    if (old->visibility != el.visibility) {
+                        diags_.error("S025", el.span,
+                                     fmt::format("redeclaration of `{}` changes its visibility",
+                                                 e.name));
+                    }
+                    if (old->element && !old->element->replaceable) {
+                        diags_.error("S025", el.span,
+                                     fmt::format("`{}` is not replaceable and cannot be "
+                                                 "redeclared",
+                                                 e.name));
+                    }
                     e.inherited_mod = old->inherited_mod;
                     c->elements[idx] = e;
                     break;

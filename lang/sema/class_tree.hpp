@@ -142,6 +142,9 @@ public:
     void report_unknown(const char* code, const char* what, const ast::Name& name,
                         ClassNode* scope, bool classes);
 
+    /// The essentials of 6.4: every public component of `base` exists in `derived` with the
+    /// same number of dimensions; builtin types must agree.
+    bool is_subtype(ClassNode* derived, ClassNode* base);
     /// A package, or a class holding only classes and constants (5.3.2).
     bool package_like(ClassNode* c);
     /// Checks one step `cur.m` of a composite name: protected, and the encapsulation rule of

@@ -175,6 +175,11 @@ ModPtr merge_mods(const ModPtr& outer, const ModPtr& inner, syntax::Diagnostics&
         r->each = true;
     }
     if (outer->redeclare) {
+        if (inner->redeclare && !inner->replaceable_again) {
+            diags.error("S025", outer->span,
+                        "element redeclared without `replaceable` cannot be redeclared again");
+            diags.note(inner->span, "previous redeclaration");
+        }
         r->redeclare = outer->redeclare;
         r->replaceable_again = outer->replaceable_again;
         r->env = outer->env;
