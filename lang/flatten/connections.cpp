@@ -413,7 +413,7 @@ void Flattener::build_connections() {
     // flows not connected as inside connectors: v = 0
     for (std::size_t v = 0; v < nvars; ++v) {
         const flat::Variable& var = model.variables[v];
-        if (!var.is_flow) continue;
+        if (!var.is_flow || !var_node[v]->in_connector) continue;
         if (touched[2 * v]) continue;
         flat::Equation eq;
         eq.kind = flat::EquationKind::Equal;

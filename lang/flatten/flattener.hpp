@@ -106,6 +106,7 @@ public:
     bool check_prefixes(Instance* node, const ast::Element* el);
     bool class_ok_for_instance(ClassNode* cls, syntax::Span where);
     void resolve_outer(Instance* node);
+    std::vector<std::pair<std::string, ModPtr>> record_binding_mods(Instance* node);
 
     // ---- translate.cpp
     flat::ExprPtr translate(const ast::Expr& e, TranslateCtx& ctx);

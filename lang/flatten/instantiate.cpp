@@ -121,6 +121,10 @@ void Flattener::instantiate_children(Instance* node) {
     if (!tree.elaborate(c)) return;
     if (c->builtin != BuiltinType::None) return;
     bool in_connector = node->in_connector || is_connector_class(c);
+    // a record bound as a whole (`R r = R(1, 2)`, `x5 = x3`): per-field bindings
+    std::vector<std::pair<std::string, ModPtr>> from_binding;
+    if (node->mod && node->mod->binding && c->restriction == ast::Restriction::Record)
+        from_binding = record_binding_mods(node);
     for (const ElementEntry& entry : c->elements) {
         if (entry.is_class || entry.enum_index > 0 || !entry.element) continue;
         auto ch = std::make_unique<Instance>();
@@ -130,6 +134,8 @@ void Flattener::instantiate_children(Instance* node) {
         ch->depth = node->depth + 1;
         ch->in_connector = in_connector;
         ModPtr outer = node->mod ? node->mod->find_ptr(entry.name) : nullptr;
+        for (const auto& [fn, fm] : from_binding)
+            if (fn == entry.name) outer = sema::merge_mods(fm, outer, diags);
         if (outer && entry.visibility == ast::Visibility::Protected &&
             (outer->binding || !outer->subs.empty() || outer->redeclare)) {
             diags.error("S024", outer->binding ? outer->binding_span : outer->span,
@@ -191,6 +197,76 @@ void Flattener::check_block_connectors(Instance* node) {
             for (const auto& g : x->children) stack.push_back(g.get());
         }
     }
+}
+
+std::vector<std::pair<std::string, ModPtr>> Flattener::record_binding_mods(Instance* node) {
+    std::vector<std::pair<std::string, ModPtr>> out;
+    const sema::Mod& m = *node->mod;
+    const ast::Expr& b = *m.binding;
+    ClassNode* c = node->cls;
+    auto field = [&](const std::string& name, ast::ExprPtr value) {
+        auto fm = std::make_shared<sema::Mod>();
+        fm->binding = std::move(value);
+        fm->binding_span = fm->binding ? fm->binding->span : m.binding_span;
+        fm->env = m.env;
+        fm->span = m.span;
+        out.emplace_back(name, fm);
+    };
+    if (!m.binding_subscripts.empty()) {
+        diags.error("S001", m.binding_span,
+                    fmt::format("unsupported: array of records `{}` bound element-wise",
+                                node->path()));
+        return out;
+    }
+    if (b.kind == ast::ExprKind::Ref) {
+        for (const auto& e : c->elements) {
+            if (e.is_class || !e.element) continue;
+            auto r = std::make_shared<ast::Expr>(b);
+            ast::RefPart part;
+            part.name.text = e.name;
+            part.name.span = b.span;
+            r->ref.parts.push_back(std::move(part));
+            field(e.name, r);
+        }
+        return out;
+    }
+    if (b.kind == ast::ExprKind::Call) {
+        ClassNode* rc = tree.lookup_class(m.env.cls, b.ref, false);
+        if (rc && rc->restriction == ast::Restriction::Record) {
+            tree.elaborate(rc);
+            std::vector<const ElementEntry*> inputs;
+            for (const auto& e : rc->elements) {
+                if (e.is_class || !e.element) continue;
+                if (e.element->prefix.variability == ast::Variability::Constant && e.element->mod &&
+                    e.element->mod->binding)
+                    continue;
+                if (e.element->final && e.element->mod && e.element->mod->binding) continue;
+                inputs.push_back(&e);
+            }
+            if (b.args.size() > inputs.size()) {
+                diags.error("S031", b.span,
+                            fmt::format("too many arguments for record constructor `{}`",
+                                        rc->name));
+                return out;
+            }
+            for (std::size_t i = 0; i < b.args.size(); ++i) field(inputs[i]->name, b.args[i]);
+            for (const auto& na : b.named) {
+                bool found = false;
+                for (auto* e : inputs) found = found || e->name == na.name.text;
+                if (!found) {
+                    diags.error("S031", na.name.span,
+                                fmt::format("record `{}` has no field `{}`", rc->name,
+                                            na.name.text));
+                    continue;
+                }
+                field(na.name.text, na.value);
+            }
+            return out;
+        }
+    }
+    diags.error("S001", m.binding_span,
+                fmt::format("unsupported: this binding of record `{}`", node->path()));
+    return out;
 }
 
 void Flattener::resolve_outer(Instance* node) {
@@ -445,8 +521,8 @@ bool Flattener::expand(Instance* node) {
     node->decl_scope = scope;
     node->prefix = el->prefix;
     node->visibility = node->entry->visibility;
-    node->is_inner = el->inner;
-    node->is_outer = el->outer;
+    node->is_inner = el->inner || node->entry->element->inner;
+    node->is_outer = el->outer || node->entry->element->outer;
     node->is_final = el->final;
     Instance* parent = node->parent;
     if (parent && parent->parent) {

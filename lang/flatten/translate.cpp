@@ -369,7 +369,23 @@ flat::ExprPtr Flattener::translate_ref(const ast::Expr& e, TranslateCtx& ctx) {
             // walk the parts through the instance tree
             std::function<flat::ExprPtr(Instance*, std::size_t)> walk =
                 [&](Instance* node, std::size_t k) -> flat::ExprPtr {
-                if (node->is_outer && node->outer_target) node = node->outer_target;
+                if (node->is_outer && node->outer_target) {
+                    // members are those of the outer's declared class (5.4)
+                    if (k + 1 < ref.parts.size() && node->cls &&
+                        node->cls->builtin == BuiltinType::None) {
+                        const ElementEntry* m =
+                            tree.find_member(node->cls, ref.parts[k + 1].name.text);
+                        if (!m || m->is_class) {
+                            diags.error("S004", ref.parts[k + 1].name.span,
+                                        fmt::format("unknown variable `{}` in outer `{}` of class "
+                                                    "`{}`",
+                                                    ref.parts[k + 1].name.text, node->name,
+                                                    node->cls->name));
+                            return nullptr;
+                        }
+                    }
+                    node = node->outer_target;
+                }
                 if (!expand(node)) return nullptr;
                 if (node->element && node->element->condition) {
                     // 4.4.5: only modifications and connections may use it
