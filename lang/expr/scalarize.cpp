@@ -122,11 +122,35 @@ private:
     ExprPtr bin(Op op, ExprPtr a, ExprPtr b, Span span) {
         return fold(binary(op, std::move(a), std::move(b), span));
     }
+    /// Joins terms with `join`: left to right (`a + b + c`, as written) for up to kChunk terms;
+    /// longer lists as left-deep chunks combined pairwise, so a sum of 10^5 terms is a tree of
+    /// depth ~80, not 10^5 (deep trees overflow the stack of every recursive pass, even the
+    /// destructor).
+    static constexpr std::size_t kChunk = 64;
+    template <class Join>
+    ExprPtr chain(const std::vector<ExprPtr>& terms, const Join& join) {
+        std::vector<ExprPtr> level;
+        for (std::size_t i = 0; i < terms.size(); i += kChunk) {
+            ExprPtr acc = terms[i];
+            for (std::size_t j = i + 1; j < terms.size() && j < i + kChunk; ++j)
+                acc = join(acc, terms[j]);
+            level.push_back(acc);
+        }
+        while (level.size() > 1) {
+            std::vector<ExprPtr> next;
+            for (std::size_t i = 0; i < level.size(); i += 2)
+                next.push_back(i + 1 < level.size() ? join(level[i], level[i + 1]) : level[i]);
+            level = std::move(next);
+        }
+        return level.at(0);
+    }
+    ExprPtr op_chain(Op op, const std::vector<ExprPtr>& terms, Span span) {
+        return chain(terms,
+                     [&](const ExprPtr& a, const ExprPtr& b) { return bin(op, a, b, span); });
+    }
     ExprPtr sum_of(std::vector<ExprPtr> terms, Span span, bool real) {
         if (terms.empty()) return real ? expr::real(0, span) : integer(0, span);
-        ExprPtr acc = terms[0];
-        for (std::size_t i = 1; i < terms.size(); ++i) acc = bin(Op::Add, acc, terms[i], span);
-        return acc;
+        return op_chain(Op::Add, terms, span);
     }
 
     std::optional<Shaped> elementwise(Op op, Shaped a, Shaped b, Span span);
@@ -635,22 +659,30 @@ std::optional<Shaped> Scalarizer::reduction(const Expr& e) {
         default: return none("S241", e.span, "`min`/`max` over an empty range");
         }
     }
-    Shaped acc = std::move(items[0]);
-    for (std::size_t i = 1; i < items.size(); ++i) {
-        std::optional<Shaped> next;
-        switch (e.builtin) {
-        case Builtin::Sum: next = elementwise(Op::Add, acc, items[i], e.span); break;
-        case Builtin::Product: next = elementwise(Op::Mul, acc, items[i], e.span); break;
-        case Builtin::Min:
-        case Builtin::Max:
-            if (!acc.is_scalar() || !items[i].is_scalar())
-                return none("S203", e.span, "`min`/`max` reduction needs a scalar expression");
-            next = scalar(fold(call(e.builtin, {acc.elems[0], items[i].elems[0]}, e.span)));
-            break;
-        default: return none("S200", e.span, "unknown reduction");
-        }
-        if (!next) return std::nullopt;
-        acc = std::move(*next);
+    for (Shaped& it : items)
+        if (!materialize(it, e.span)) return std::nullopt;
+    Shaped acc;
+    acc.dims = items[0].dims;
+    for (const Shaped& it : items)
+        if (it.dims != acc.dims)
+            return none("S207", e.span,
+                        fmt::format("reduction over arrays of different sizes: {} and {}",
+                                    dims_text(acc.dims), dims_text(it.dims)));
+    bool minmax = e.builtin == Builtin::Min || e.builtin == Builtin::Max;
+    if (minmax && !acc.is_scalar())
+        return none("S203", e.span, "`min`/`max` reduction needs a scalar expression");
+    if (!minmax && e.builtin != Builtin::Sum && e.builtin != Builtin::Product)
+        return none("S200", e.span, "unknown reduction");
+    std::vector<ExprPtr> terms(items.size());
+    for (std::size_t k = 0; k < items[0].elems.size(); ++k) {
+        for (std::size_t i = 0; i < items.size(); ++i) terms[i] = items[i].elems[k];
+        if (minmax)
+            acc.elems.push_back(chain(terms, [&](const ExprPtr& a, const ExprPtr& b) {
+                return fold(call(e.builtin, {a, b}, e.span));
+            }));
+        else
+            acc.elems.push_back(
+                op_chain(e.builtin == Builtin::Sum ? Op::Add : Op::Mul, terms, e.span));
     }
     return acc;
 }
@@ -754,10 +786,7 @@ std::optional<Shaped> Scalarizer::builtin(const Expr& e) {
         if (a->elems.empty())
             return scalar(b == Builtin::Sum ? zero(real)
                                             : (real ? expr::real(1, e.span) : integer(1, e.span)));
-        ExprPtr acc = a->elems[0];
-        for (std::size_t i = 1; i < a->elems.size(); ++i)
-            acc = bin(b == Builtin::Sum ? Op::Add : Op::Mul, acc, a->elems[i], e.span);
-        return scalar(acc);
+        return scalar(op_chain(b == Builtin::Sum ? Op::Add : Op::Mul, a->elems, e.span));
     }
     case Builtin::Min:
     case Builtin::Max: {
@@ -766,10 +795,9 @@ std::optional<Shaped> Scalarizer::builtin(const Expr& e) {
         if (!a) return std::nullopt;
         if (a->is_scalar()) return a;
         if (a->elems.empty()) return none("S241", e.span, "`min`/`max` of an empty array");
-        ExprPtr acc = a->elems[0];
-        for (std::size_t i = 1; i < a->elems.size(); ++i)
-            acc = fold(call(b, {acc, a->elems[i]}, e.span));
-        return scalar(acc);
+        return scalar(chain(a->elems, [&](const ExprPtr& x, const ExprPtr& y) {
+            return fold(call(b, {x, y}, e.span));
+        }));
     }
     case Builtin::Transpose: {
         auto a = arg(0);

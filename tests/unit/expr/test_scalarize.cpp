@@ -1,6 +1,7 @@
 #include "lang/expr/scalarize.hpp"
 #include "support.hpp"
 
+#include <functional>
 #include <random>
 
 using namespace lbrm::expr;
@@ -223,4 +224,21 @@ TEST_CASE("scalarization stays linear on long vectors") {
                   r.ctx, r.ctx, r.diags);
     REQUIRE(s);
     CHECK(array_shape(*s).empty());
+}
+
+TEST_CASE("long sums are trees of bounded depth") {
+    Run r;
+    std::vector<ExprPtr> xs;
+    for (int i = 0; i < 100000; ++i) xs.push_back(var(i % 26));
+    ExprPtr s = scalarize(fn(Builtin::Sum, {arr(xs)}), r.ctx, r.ctx, r.diags);
+    REQUIRE(s);
+    std::function<int(const lbrm::flat::Expr&)> depth = [&](const lbrm::flat::Expr& e) {
+        int d = 0;
+        for (const auto& a : e.args) d = std::max(d, a ? depth(*a) : 0);
+        return d + 1;
+    };
+    CHECK(depth(*s) < 100);
+    // short sums read as written
+    CHECK(r.text(scalarize(fn(Builtin::Sum, {vec(0, 4)}), r.ctx, r.ctx, r.diags)) ==
+          "a + b + c + d");
 }
