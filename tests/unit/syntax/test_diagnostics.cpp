@@ -9,7 +9,6 @@
 #include <tao/pegtl/contrib/analyze.hpp>
 
 #include <fstream>
-#include <regex>
 #include <set>
 
 using lbrm::syntax::ParseLimits;
@@ -239,11 +238,10 @@ TEST_CASE("every P code in the registry is exercised by this file") {
     REQUIRE(self);
     std::string r((std::istreambuf_iterator<char>(reg)), {});
     std::string s((std::istreambuf_iterator<char>(self)), {});
-    std::regex code("DIAG\\((P\\d\\d\\d)");
     std::size_t n = 0;
-    for (auto it = std::sregex_iterator(r.begin(), r.end(), code); it != std::sregex_iterator();
-         ++it) {
-        std::string c = (*it)[1];
+    for (std::size_t at = r.find("DIAG(P"); at != std::string::npos;
+         at = r.find("DIAG(P", at + 1)) {
+        std::string c = r.substr(at + 5, 4);
         ++n;
         INFO(c);
         CHECK(s.find("[" + c + "]") != std::string::npos);

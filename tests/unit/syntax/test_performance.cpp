@@ -11,6 +11,18 @@
 
 namespace {
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool sanitized = true;  // g++ -fsanitize=address
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool sanitized = true;  // clang
+#else
+constexpr bool sanitized = false;
+#endif
+#else
+constexpr bool sanitized = false;
+#endif
+
 /// n declarations and n equations, about 100 bytes per pair (10 MB for n = 100,000).
 std::string generated_model(int n) {
     std::string s = "model Big \"generated\"\n";
@@ -48,6 +60,10 @@ TEST_CASE("parse time of 10,000 and 100,000 declarations and equations") {
     std::string small = generated_model(10000);
     double t_small = seconds(small, elements, equations);
     CHECK(elements == 10000);
+    if (sanitized) {  // the sanitized CI build only checks the small case: memory and time
+        MESSAGE("sanitized build: the 100k case is skipped");
+        return;
+    }
     std::string big = generated_model(100000);
     double t_big = seconds(big, elements, equations);
     CHECK(elements == 100000);
