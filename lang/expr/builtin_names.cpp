@@ -62,7 +62,7 @@ const std::vector<Entry>& table() {
         {Builtin::RealOf, "Real", {"x"}},
         {Builtin::StringOf,
          "String",
-         {"x", "minLength", "leftJustified", "significantDigits", "format"}},
+         {"x", "minimumLength", "leftJustified", "significantDigits", "format"}},
         {Builtin::Size, "size", {"A", "i"}},
         {Builtin::Ndims, "ndims", {"A"}},
         {Builtin::Sum, "sum", {"A"}},

@@ -33,9 +33,9 @@ std::optional<flat::Builtin> builtin_by_name(std::string_view name);
 ///   der(x), pre(y), sample(start, interval), smooth(order, x), homotopy(actual, simplified),
 ///   delay(expr, delayTime, delayMax), atan2(u1, u2), mod(x, y), size(A, i), fill(s, n...),
 ///   linspace(x1, x2, n), cat(k, A...), assert(condition, message, level), terminate(message),
-///   String(x, minLength, leftJustified, significantDigits, format)  -- the flattener puts
+///   String(x, minimumLength, leftJustified, significantDigits, format)  -- the flattener puts
 ///   `String(r, significantDigits = 3)` as {r, null, null, 3} and `String(r, format = "%g")` as
-///   {r, null, null, null, "%g"}; defaults minLength = 0, leftJustified = true,
+///   {r, null, null, null, "%g"}; defaults minimumLength = 0, leftJustified = true,
 ///   significantDigits = 6.
 /// Variadic tails (`n...`, `A...`) are listed once with the suffix "...".
 const std::vector<std::string_view>& builtin_params(flat::Builtin b);

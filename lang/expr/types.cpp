@@ -781,7 +781,7 @@ std::optional<ExprType> Typer::builtin(const Expr& e) {
     case Builtin::StringOf:
         if (!count(1, 5)) return std::nullopt;
         if (!t[0]->is_scalar()) return need(0, "a scalar");
-        if (args.size() > 1 && t[1] && !int_scalar(1)) return need(1, "an Integer `minLength`");
+        if (args.size() > 1 && t[1] && !int_scalar(1)) return need(1, "an Integer `minimumLength`");
         if (args.size() > 2 && t[2] && (t[2]->scalar != ScalarType::Boolean || !t[2]->is_scalar()))
             return need(2, "a Boolean `leftJustified`");
         if (args.size() > 3 && t[3] && !int_scalar(3))
