@@ -55,6 +55,27 @@ void collect_assigned(const std::vector<flat::Statement>& body, std::set<std::in
 
 }  // namespace
 
+bool Flattener::check_condition(const flat::ExprPtr& cond, syntax::Span span, const char* what,
+                                const TranslateCtx& ctx) {
+    if (!cond) return false;
+    std::optional<expr::ExprType> t;
+    std::size_t before = diags.error_count();
+    if (ctx.fn) {
+        expr::FunctionTypeContext ftc(type_ctx, *ctx.fn->fn);
+        t = expr::type_of(*cond, ftc, diags);
+    } else {
+        t = expr::type_of(*cond, type_ctx, diags);
+    }
+    if (!t) return diags.error_count() == before;
+    if (t->scalar != flat::ScalarType::Boolean || !t->dims.empty()) {
+        diags.error("S028", span,
+                    fmt::format("the condition of {} must be a Boolean scalar, not `{}`", what,
+                                expr::to_string(*t, &model.enums)));
+        return false;
+    }
+    return true;
+}
+
 std::string Flattener::origin_of(const Instance* node) const { return node->path(); }
 
 void Flattener::flatten_equations(Instance* node) {
@@ -122,6 +143,20 @@ void Flattener::add_equal(flat::ExprPtr lhs, flat::ExprPtr rhs, syntax::Span spa
     (void)ctx;
     if (!lhs || !rhs) return;
     if (lhs->kind == flat::ExprKind::Tuple) {
+        if (rhs->kind == flat::ExprKind::Call && rhs->builtin == flat::Builtin::None &&
+            rhs->index >= 0 && !lhs->args.empty()) {
+            std::size_t nout =
+                model.functions[static_cast<std::size_t>(rhs->index)].outputs.size();
+            if (lhs->args.size() > nout) {
+                diags.error("F015", span,
+                            fmt::format("{} targets for a function with {} outputs",
+                                        lhs->args.size(), nout));
+                return;
+            }
+        } else if (!lhs->args.empty() && rhs->kind != flat::ExprKind::Call) {
+            diags.error("F015", span, "the right side of `(a, b) = ...` must be a function call");
+            return;
+        }
         flat::Equation eq;
         eq.kind = flat::EquationKind::Equal;
         eq.span = span;
@@ -223,7 +258,7 @@ void Flattener::translate_equation(const ast::Equation& eq, TranslateCtx& ctx,
             }
             auto v = eval_structural(*it.range, ctx, "for-equation range");
             if (!v) return;
-            if (v->dims.size() > 1) {
+            if (v->dims.size() != 1) {
                 diags.error("F007", it.range->span, "a for range must be a vector");
                 return;
             }
@@ -373,6 +408,10 @@ void Flattener::translate_equation(const ast::Equation& eq, TranslateCtx& ctx,
                     return;
                 }
             }
+            if (fe.level && !expr::is_constant_structure(*fe.level, model.variables)) {
+                diags.error("F008", lv->span, "the level of assert must be a parameter expression");
+                return;
+            }
             fe.lhs = scalarized(fe.lhs);
             fe.rhs = scalarized(fe.rhs);
             if (!fe.lhs || !fe.rhs) return;
@@ -435,6 +474,15 @@ void Flattener::translate_equation(const ast::Equation& eq, TranslateCtx& ctx,
                     diags.error("F006", x->span, "reinit needs a variable as its first argument");
                     return;
                 }
+                const auto& rv = model.variables[static_cast<std::size_t>(xs[i]->index)];
+                if (rv.type != flat::ScalarType::Real ||
+                    rv.variability != flat::Variability::Continuous) {
+                    diags.error("F006", x->span,
+                                fmt::format("reinit of `{}`: only continuous Real variables can "
+                                            "be reinitialized",
+                                            rv.name));
+                    return;
+                }
                 flat::Equation fe;
                 fe.kind = flat::EquationKind::Reinit;
                 fe.span = eq.span;
@@ -476,6 +524,31 @@ void Flattener::translate_statements(const std::vector<ast::Statement>& body, Tr
                     diags.error("F005", st.lhs->span, "assignment to a non-local variable");
                     break;
                 }
+                {
+                    const flat::Expr* target = l.get();
+                    while (target && target->kind == flat::ExprKind::Index && !target->args.empty())
+                        target = target->args[0].get();
+                    std::vector<const flat::Expr*> targets;
+                    if (target && target->kind == flat::ExprKind::Tuple) {
+                        for (const auto& a : target->args) targets.push_back(a.get());
+                    } else {
+                        targets.push_back(target);
+                    }
+                    bool bad = false;
+                    for (const flat::Expr* t : targets) {
+                        if (t && t->kind == flat::ExprKind::Local &&
+                            ctx.fn->fn->locals[static_cast<std::size_t>(t->index)].role ==
+                                flat::FunctionVar::Role::Input) {
+                            diags.error("F005", st.lhs->span,
+                                        fmt::format("assignment to input `{}` of a function",
+                                                    ctx.fn->fn->locals[static_cast<std::size_t>(
+                                                                           t->index)]
+                                                        .name));
+                            bad = true;
+                        }
+                    }
+                    if (bad) break;
+                }
                 flat::Statement s;
                 s.kind = flat::StatementKind::Assign;
                 s.span = st.span;
@@ -486,6 +559,13 @@ void Flattener::translate_statements(const std::vector<ast::Statement>& body, Tr
             }
             // model algorithm: scalar assignments over flat variables
             if (l->kind == flat::ExprKind::Tuple) {
+                if (r->kind == flat::ExprKind::Call && r->builtin == flat::Builtin::None &&
+                    r->index >= 0 &&
+                    l->args.size() >
+                        model.functions[static_cast<std::size_t>(r->index)].outputs.size()) {
+                    diags.error("F015", st.span, "more targets than the function has outputs");
+                    break;
+                }
                 flat::Statement s;
                 s.kind = flat::StatementKind::Assign;
                 s.span = st.span;
@@ -543,6 +623,28 @@ void Flattener::translate_statements(const std::vector<ast::Statement>& body, Tr
                 s.rhs = translate(*c, ctx);
                 s.message = translate(*m, ctx);
                 if (lv) s.level = translate(*lv, ctx);
+                if (!s.rhs || !s.message || (lv && !s.level)) break;
+                if (!check_condition(s.rhs, c->span, "assert", ctx)) break;
+                {
+                    std::optional<expr::ExprType> mt;
+                    syntax::Diagnostics quiet(lib.sources());
+                    if (ctx.fn) {
+                        expr::FunctionTypeContext ftc(type_ctx, *ctx.fn->fn);
+                        mt = expr::type_of(*s.message, ftc, quiet);
+                    } else {
+                        mt = expr::type_of(*s.message, type_ctx, quiet);
+                    }
+                    if (mt && mt->scalar != flat::ScalarType::String) {
+                        diags.error("F008", m->span, "the message of assert must be a String");
+                        break;
+                    }
+                }
+                if (s.level && !ctx.fn &&
+                    !expr::is_constant_structure(*s.level, model.variables)) {
+                    diags.error("F008", lv->span,
+                                "the level of assert must be a parameter expression");
+                    break;
+                }
             } else if (name == "terminate") {
                 const ast::Expr* m = arg(0, "message");
                 s.kind = flat::StatementKind::Terminate;
@@ -575,6 +677,9 @@ void Flattener::translate_statements(const std::vector<ast::Statement>& body, Tr
                 if (br.condition) {
                     fb.condition = translate(*br.condition, ctx);
                     if (!fb.condition) return;
+                    if (!check_condition(fb.condition, br.condition->span, "an if-statement",
+                                         ctx))
+                        return;
                 }
                 translate_statements(br.body, ctx, fb.body);
                 s.branches.push_back(std::move(fb));
@@ -588,7 +693,9 @@ void Flattener::translate_statements(const std::vector<ast::Statement>& body, Tr
                 // model algorithm: unrolled over the structural range
                 std::function<void(std::size_t)> loop = [&](std::size_t k) {
                     if (k == st.iterators.size()) {
+                        ++ctx.loop_depth;
                         translate_statements(st.body, ctx, out);
+                        --ctx.loop_depth;
                         return;
                     }
                     const auto& it = st.iterators[k];
@@ -649,7 +756,9 @@ void Flattener::translate_statements(const std::vector<ast::Statement>& body, Tr
                 target->push_back(std::move(s));
                 target = &target->back().body;
             }
+            ++ctx.loop_depth;
             translate_statements(st.body, ctx, *target);
+            --ctx.loop_depth;
             for (auto it = saved.rbegin(); it != saved.rend(); ++it) {
                 if (it->second < 0) ctx.fn->name_to_slot.erase(it->first);
                 else ctx.fn->name_to_slot[it->first] = it->second;
@@ -663,7 +772,10 @@ void Flattener::translate_statements(const std::vector<ast::Statement>& body, Tr
             if (!st.condition) break;
             s.rhs = translate(*st.condition, ctx);
             if (!s.rhs) break;
+            if (!check_condition(s.rhs, st.condition->span, "a while-statement", ctx)) break;
+            ++ctx.loop_depth;
             translate_statements(st.body, ctx, s.body);
+            --ctx.loop_depth;
             out.push_back(std::move(s));
             break;
         }
@@ -694,6 +806,10 @@ void Flattener::translate_statements(const std::vector<ast::Statement>& body, Tr
             break;
         }
         case ast::StatementKind::Break: {
+            if (ctx.loop_depth == 0) {
+                diags.error("F010", st.span, "`break` outside a loop");
+                break;
+            }
             flat::Statement s;
             s.kind = flat::StatementKind::Break;
             s.span = st.span;
@@ -701,6 +817,10 @@ void Flattener::translate_statements(const std::vector<ast::Statement>& body, Tr
             break;
         }
         case ast::StatementKind::Return: {
+            if (!ctx.fn) {
+                diags.error("F010", st.span, "`return` is only allowed in functions");
+                break;
+            }
             flat::Statement s;
             s.kind = flat::StatementKind::Return;
             s.span = st.span;

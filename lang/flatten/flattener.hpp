@@ -55,6 +55,7 @@ struct TranslateCtx {
     bool in_when = false;
     bool in_dynamic_if = false;  ///< inside an if-equation with a non-parameter condition
     bool in_function = false;
+    int loop_depth = 0;  ///< while/for statement nesting (for `break`)
 };
 
 struct PendingConnect {
@@ -131,6 +132,8 @@ public:
     void flatten_equations(Instance* node);
     void translate_equation(const ast::Equation& eq, TranslateCtx& ctx,
                             std::vector<flat::Equation>& out, bool initial);
+    bool check_condition(const flat::ExprPtr& cond, syntax::Span span, const char* what,
+                         const TranslateCtx& ctx);
     void translate_statements(const std::vector<ast::Statement>& body, TranslateCtx& ctx,
                               std::vector<flat::Statement>& out);
     void add_equal(flat::ExprPtr lhs, flat::ExprPtr rhs, syntax::Span span, TranslateCtx& ctx,

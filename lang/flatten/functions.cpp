@@ -142,6 +142,11 @@ std::int32_t Flattener::function_index(ClassNode* fn, syntax::Span use) {
                     fmt::format("function `{}` cannot have equations", fn->name));
         ok = false;
     }
+    if (fn->algorithms.size() > 1) {
+        diags.error("S031", fn->algorithms[1].first->span,
+                    fmt::format("function `{}` has more than one algorithm section", fn->name));
+        ok = false;
+    }
     for (const auto& [sec, owner] : fn->algorithms) {
         TranslateCtx c2 = ctx;
         c2.env = Env{owner, nullptr};

@@ -610,6 +610,15 @@ void ClassTree::elaborate_long(ClassNode* c) {
         }
         case ast::ElementKind::Component:
         case ast::ElementKind::Class: {
+            if (el.kind == ast::ElementKind::Class &&
+                (el.name.text == "Real" || el.name.text == "Integer" ||
+                 el.name.text == "Boolean" || el.name.text == "String" ||
+                 el.name.text == "ExternalObject")) {
+                diags_.error("S006", el.name.span,
+                             fmt::format("`{}` is a reserved name of a builtin type",
+                                         el.name.text));
+                break;
+            }
             ElementEntry e;
             e.name = el.name.text;
             e.element = &el;
