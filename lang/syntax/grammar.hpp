@@ -139,6 +139,18 @@ struct implicit_class_end {
     }
 };
 
+/// A `;` missing at the end of a line: reports the error of `Semi` at the end of the previous
+/// token and succeeds without consuming, so the next line parses as the next item (the usual
+/// typo loses nothing). Fails where the next token is on the same line (normal recovery).
+template <typename Semi>
+struct missing_semi {
+    using rule_t = missing_semi;
+    using subs_t = pg::empty_list;
+    template <pg::apply_mode, pg::rewind_mode, template <typename...> class,
+              template <typename...> class, typename ParseInput>
+    static bool match(ParseInput& in, ParseState& st);
+};
+
 /// `end IDENT` closing the innermost open class; reports a missing or mismatched end [P002,
 /// P003] and recovers by itself (it never fails).
 struct class_end {
@@ -430,8 +442,8 @@ struct annotation_clause : seq<kw_annotation, must<annotation_modification>> {};
 
 struct some_equation;
 struct statement;
-struct semi_after_equation : seq<semi> {};
-struct semi_after_statement : seq<semi> {};
+struct semi_after_equation : sor<semi, missing_semi<semi_after_equation>> {};
+struct semi_after_statement : sor<semi, missing_semi<semi_after_statement>> {};
 /// where the equations or statements of a section end (checked before each item); a stray
 /// `end if` or `else` is not an end but an error in the section
 struct block_keyword : sor<kw_if, kw_for, kw_when, kw_while> {};
@@ -605,9 +617,9 @@ struct import_clause : seq<kw_import, must<import_body>, description> {};
 
 struct class_definition;
 struct element;
-struct semi_after_element : sor<semi, implicit_class_end> {};
-struct semi_after_annotation : seq<semi> {};
-struct semi_after_external : seq<semi> {};
+struct semi_after_element : sor<semi, implicit_class_end, missing_semi<semi_after_element>> {};
+struct semi_after_annotation : sor<semi, missing_semi<semi_after_annotation>> {};
+struct semi_after_external : sor<semi, missing_semi<semi_after_external>> {};
 
 /// class-prefixes : [ partial ] ( class | model | [ operator ] record | block
 ///                  | [ expandable ] connector | type | package
@@ -717,7 +729,7 @@ struct element
 /// stored-definition : [ within [ name ] ";" ] { [ final ] class-definition ";" }
 struct semi_after_within : seq<semi> {};
 struct within_clause : seq<kw_within, opt<name>, must<semi_after_within>> {};
-struct semi_after_class : sor<semi, implicit_class_end> {};
+struct semi_after_class : sor<semi, implicit_class_end, missing_semi<semi_after_class>> {};
 struct top_class_definition : seq<class_definition> {};
 struct top_level_item
     : seq<opt<flag<Kw::Final, kw_final>>, top_class_definition, must<semi_after_class>> {};
@@ -749,6 +761,8 @@ template <typename Name>
 struct analyze_traits<Name, lbrm::syntax::grammar::class_end> : analyze_opt_traits<> {};
 template <typename Name>
 struct analyze_traits<Name, lbrm::syntax::grammar::implicit_class_end> : analyze_opt_traits<> {};
+template <typename Name, typename Semi>
+struct analyze_traits<Name, lbrm::syntax::grammar::missing_semi<Semi>> : analyze_opt_traits<> {};
 template <typename Name, typename... R>
 struct analyze_traits<Name, lbrm::syntax::grammar::nest<R...>> : analyze_seq_traits<R...> {};
 template <typename Name, typename O, typename Op, typename N>

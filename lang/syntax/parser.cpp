@@ -402,6 +402,19 @@ bool recover<S, R>::match(ParseInput &in, ParseState &st) {
     }
 }
 
+template <typename Semi>
+template <pg::apply_mode, pg::rewind_mode, template <typename...> class,
+          template <typename...> class, typename ParseInput>
+bool missing_semi<Semi>::match(ParseInput& in, ParseState& st) {
+    const std::uint32_t at = offset_of(in.current(), st);
+    const std::uint32_t prev = st.token_end(at);
+    if (at >= st.text.size() || st.text.find('\n', prev) >= at) return false;  // same line
+    SyntaxError e = detail::syntax_error<Semi>(st, at);
+    e.span = st.span(prev, prev + 1);
+    st.report(e);
+    return true;
+}
+
 template <pg::apply_mode, pg::rewind_mode, template <typename...> class,
           template <typename...> class, typename ParseInput>
 bool open_class::match(ParseInput &, ParseState &st) {

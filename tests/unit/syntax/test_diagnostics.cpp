@@ -178,7 +178,7 @@ end N;
     std::vector<std::uint32_t> lines;
     for (const auto &d : p->diags->all())
         lines.push_back(p->sources.file(p->file).line_col(d.span.begin).line);
-    CHECK(lines == std::vector<std::uint32_t>{2, 4, 5, 7, 9});
+    CHECK(lines == std::vector<std::uint32_t>{2, 3, 5, 7, 9});
     REQUIRE(p->def.classes.size() == 2);
     CHECK(p->def.classes[0]->equations.at(0).equations.size() == 1); // y = 2
     CHECK(p->def.classes[1]->elements.size() == 1);
