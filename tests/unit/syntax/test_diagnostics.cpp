@@ -180,6 +180,9 @@ end N;
         lines.push_back(p->sources.file(p->file).line_col(d.span.begin).line);
     CHECK(lines == std::vector<std::uint32_t>{2, 3, 5, 7, 9});
     REQUIRE(p->def.classes.size() == 2);
+    // `Real y` lacks its `;` at the end of the line: reported there, and y is kept
+    REQUIRE(p->def.classes[0]->elements.size() == 2);
+    CHECK(p->def.classes[0]->elements[0]->name.text == "y");
     CHECK(p->def.classes[0]->equations.at(0).equations.size() == 1); // y = 2
     CHECK(p->def.classes[1]->elements.size() == 1);
 }
