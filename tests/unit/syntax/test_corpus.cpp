@@ -16,7 +16,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Compliance test models with shouldPass=false whose error is in the syntax (read one by one).
+// Compliance test models with shouldPass=false whose error is in the syntax. Of the suite's 341
+// shouldPass=false models none is: their sections are all semantic (chapters 3-15; none cites
+// chapter 2 or appendix A), and the candidates read one by one (ConnectInvalidForm,
+// WhenEquationInvalid, ReturnInvalid, BreakIf, MultiOutputEqualityMore, Illegal2, the Reserved*
+// classes) are well-formed text rejected by sema. So the list is empty; a syntax error anywhere in
+// the suite is a parser bug.
 const std::set<std::string> intended_syntax_errors = {};
 
 std::string read(const fs::path &p) {
