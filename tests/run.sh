@@ -50,8 +50,10 @@ fi
 # ---------------------------------------------------------------------------------------------
 stage "sanitizer build (clang-14, ASan+UBSan)"
 asan="$build/asan"
+# (-Wshadow=local is a g++ option; clang checks shadowing less finely and ignores it here)
 cmake -S "$root" -B "$asan" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_COMPILER=clang++-14 \
-    -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DLBRM_WERROR=ON -DLBRM_SANITIZE=ON >/dev/null
+    -DCMAKE_CXX_FLAGS="-Wno-unknown-warning-option" -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+    -DLBRM_WERROR=ON -DLBRM_SANITIZE=ON >/dev/null
 # only what the unit and tests/lang cases need: the unit test executables and lbrm
 targets=(lbrm)
 for dir in "$root"/tests/unit/*/; do
