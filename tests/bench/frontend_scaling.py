@@ -144,7 +144,7 @@ def main():
             if counts.get("unknowns") != want or counts.get("equations") != want:
                 print(f"N = {n}: counts {counts}, expected unknowns = equations = {want}")
                 ok = False
-            results[n] = (wall, phases)
+            results[n] = (wall, phases, cpu)
             shown = "  ".join(f"{k} {v:.3f} s" for k, v in phases.items())
             print(f"N = {n:>7} instances: {shown}  (process: wall {wall:.3f} s, cpu {cpu:.3f} s, "
                   f"peak {peak:.0f} MiB; {counts.get('unknowns')} unknowns)")
@@ -160,6 +160,10 @@ def main():
         if small == 10000:
             print(f"N = 10000 in {t_small:.3f} s (goal < 1 s: "
                   f"{'met' if t_small < 1.0 else 'NOT met'})")
+        c_small, c_large = results[small][2], results[large][2]
+        if c_small > 0:
+            print(f"cpu time (user + sys of the process): {c_small:.3f} s and {c_large:.3f} s, "
+                  f"ratio {c_large / c_small:.2f}")
     return 0 if ok else 1
 
 
