@@ -74,6 +74,7 @@ public:
     const EvalLimits& limits_;
     Frame* frame_ = nullptr;
     std::size_t depth_ = 0;
+    Span root_site_;  // the outermost call of the current evaluation
     std::int64_t iterations_ = 0;
     std::unordered_map<std::int32_t, Value> iterators_;
 };

@@ -61,11 +61,15 @@ Evaluator::call(std::int32_t index, std::vector<std::optional<Value>> args, Span
         return std::nullopt;
     }
     const flat::Function& fn = fns[static_cast<std::size_t>(index)];
+    if (depth_ == 0) root_site_ = site;
     if (depth_ >= limits_.max_call_depth) {
-        error("S228", site,
+        // reported where the evaluation entered the recursion (the model's expression), with the
+        // call that hit the limit as a note
+        error("S228", root_site_.valid() ? root_site_ : site,
               fmt::format("function call depth limit ({}) exceeded calling `{}`",
                           limits_.max_call_depth, fn.name));
-        if (diags_) diags_->note(fn.span, "function declared");
+        if (diags_ && root_site_.valid() && site.valid())
+            diags_->note(site, "the limit was reached in this call");
         return std::nullopt;
     }
     if (args.size() > fn.inputs.size()) {
