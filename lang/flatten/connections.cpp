@@ -110,6 +110,7 @@ void Flattener::build_connections() {
     Dsu dsu(2 * nvars);
     std::vector<char> touched(2 * nvars, 0);
     std::vector<char> is_connector_var(nvars, 0);
+    std::vector<syntax::Span> node_span(2 * nvars);  // the connect that added a set element
 
     for (const PendingConnect& pc : connects) {
         const ast::Equation& eq = *pc.eq;
@@ -339,6 +340,8 @@ void Flattener::build_connections() {
                 }
                 std::size_t na = static_cast<std::size_t>(l.var) * 2 + (outside[0] ? 1 : 0);
                 std::size_t nb = static_cast<std::size_t>(it->second) * 2 + (outside[1] ? 1 : 0);
+                if (!touched[na]) node_span[na] = eq.span;
+                if (!touched[nb]) node_span[nb] = eq.span;
                 touched[na] = touched[nb] = 1;
                 is_connector_var[static_cast<std::size_t>(l.var)] = 1;
                 is_connector_var[static_cast<std::size_t>(it->second)] = 1;
@@ -366,16 +369,19 @@ void Flattener::build_connections() {
         if (!v0.is_flow) {
             // 9.3: at most one source (an inside output or an outside input) per set
             std::vector<std::int32_t> sources;
+            syntax::Span where;
             for (std::size_t n : set) {
                 Instance* node = var_node[static_cast<std::size_t>(var_of(n))];
                 bool out_side = n % 2 == 1;
                 ast::Causality c = node->prefix.causality;
                 if ((out_side && c == ast::Causality::Input) ||
-                    (!out_side && c == ast::Causality::Output))
+                    (!out_side && c == ast::Causality::Output)) {
                     sources.push_back(var_of(n));
+                    if (sources.size() == 2) where = node_span[n];
+                }
             }
             if (sources.size() > 1) {
-                diags.error("F013", model.variables[static_cast<std::size_t>(sources[1])].span,
+                diags.error("F013", where,
                             fmt::format("connection set has more than one source: `{}` and `{}`",
                                         model.variables[static_cast<std::size_t>(sources[0])].name,
                                         model.variables[static_cast<std::size_t>(sources[1])].name));

@@ -344,6 +344,12 @@ void Flattener::translate_equation(const ast::Equation& eq, TranslateCtx& ctx,
             diags.error("F010", eq.span, "when-equations cannot be nested");
             return;
         }
+        if (ctx.in_dynamic_if) {
+            diags.error("F010", eq.span,
+                        "when-equations cannot be inside an if-equation with a non-parameter "
+                        "condition");
+            return;
+        }
         if (initial) {
             diags.error("F010", eq.span, "when-equations are not allowed in initial equations");
             return;

@@ -500,6 +500,21 @@ std::optional<flat::FlatModel> Flattener::run(std::string_view class_name) {
     build_connections();
     if (diags.error_count() != errors_before) return std::nullopt;
     for (const auto& eq : model.equations) mark_states_eq(eq, model.variables);
+    // reinit applies to states only (8.3.6)
+    for (const auto& eq : model.equations) {
+        if (eq.kind != flat::EquationKind::When) continue;
+        for (const auto& b : eq.branches)
+            for (const auto& q : b.body)
+                if (q.kind == flat::EquationKind::Reinit && q.lhs &&
+                    q.lhs->kind == flat::ExprKind::Var &&
+                    !model.variables[static_cast<std::size_t>(q.lhs->index)].is_state)
+                    diags.error("F006", q.span,
+                                fmt::format("reinit of `{}`, which is not a state (it does not "
+                                            "appear in der)",
+                                            model.variables[static_cast<std::size_t>(q.lhs->index)]
+                                                .name));
+    }
+    if (diags.error_count() != errors_before) return std::nullopt;
     read_experiment(root_cls->def, model.experiment);
     check_balance();
     if (diags.error_count() != errors_before) return std::nullopt;

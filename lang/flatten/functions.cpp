@@ -98,6 +98,16 @@ std::int32_t Flattener::function_index(ClassNode* fn, syntax::Span use) {
         if (v.role == flat::FunctionVar::Role::Output) f.outputs.push_back(slot);
         f.locals.push_back(std::move(v));
     }
+    // the signature is known now: a recursive call inside the body or defaults can use it
+    {
+        flat::Function sig;
+        sig.name = f.name;
+        sig.locals = f.locals;
+        sig.inputs = f.inputs;
+        sig.outputs = f.outputs;
+        sig.span = f.span;
+        model.functions[static_cast<std::size_t>(idx)] = std::move(sig);
+    }
     // dims and defaults need all names
     scope.fn = &f;
     TranslateCtx ctx;

@@ -7,6 +7,8 @@
 #include "lang/expr/print.hpp"
 #include "lang/expr/value.hpp"
 
+#include <fmt/format.h>
+
 #include <ostream>
 #include <string>
 
@@ -202,6 +204,16 @@ public:
         section(true, true);
         section(false, false);
         section(false, true);
+        const flat::Experiment& ex = m_.experiment;
+        if (ex.start_time || ex.stop_time || ex.tolerance || ex.interval) {
+            std::vector<std::string> parts;
+            if (ex.start_time) parts.push_back(fmt::format("StartTime = {}", *ex.start_time));
+            if (ex.stop_time) parts.push_back(fmt::format("StopTime = {}", *ex.stop_time));
+            if (ex.tolerance) parts.push_back(fmt::format("Tolerance = {}", *ex.tolerance));
+            if (ex.interval) parts.push_back(fmt::format("Interval = {}", *ex.interval));
+            out_ << "  annotation(experiment(" << fmt::format("{}", fmt::join(parts, ", "))
+                 << "));\n";
+        }
         out_ << "end " << m_.name << ";\n";
     }
 

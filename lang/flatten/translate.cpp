@@ -171,7 +171,20 @@ flat::ExprPtr Flattener::binding_expr(const sema::Mod& mod, Instance* node, Mode
     ctx.mode = mode;
     auto e = translate(*mod.binding, ctx);
     if (!e) return nullptr;
-    if (!mod.binding_subscripts.empty()) e = pick_element(e, mod.binding_subscripts, mod.binding_span);
+    if (!mod.binding_subscripts.empty()) {
+        syntax::Diagnostics quiet(lib.sources());
+        auto t = expr::type_of(*e, type_ctx, quiet);
+        if (t && t->dims.size() < mod.binding_subscripts.size()) {
+            bool first = true;
+            for (auto i : mod.binding_subscripts) first = first && i == 1;
+            if (!first) return nullptr;  // reported once, for the first element
+            diags.error("S023", mod.binding_span,
+                        "a modifier of an array of components needs `each` or an array value "
+                        "with one element per component");
+            return nullptr;
+        }
+        e = pick_element(e, mod.binding_subscripts, mod.binding_span);
+    }
     return e;
 }
 
@@ -651,6 +664,18 @@ flat::ExprPtr Flattener::translate_call(const ast::Expr& e, TranslateCtx& ctx) {
     };
     if (builtin_name) {
         auto b = expr::builtin_by_name(n0);
+        if (n0 == "inStream" || n0 == "actualStream") {
+            diags.error("S001", e.span, fmt::format("unsupported: stream connectors (`{}`)", n0));
+            return nullptr;
+        }
+        if (!b && (n0 == "semiLinear" || n0 == "spatialDistribution" || n0 == "getInstanceName" ||
+                   n0 == "ndims" || n0 == "promote" || n0 == "previous" || n0 == "hold" ||
+                   n0 == "Clock" || n0 == "subSample" || n0 == "superSample" ||
+                   n0 == "shiftSample" || n0 == "backSample" || n0 == "noClock" ||
+                   n0 == "interval")) {
+            diags.error("S001", e.span, fmt::format("unsupported: builtin `{}`", n0));
+            return nullptr;
+        }
         if (!b) {
             ast::Name nm = fref.parts[0].name;
             tree.report_unknown("S003", "function", nm, ctx.env.cls, true);

@@ -438,6 +438,21 @@ void ClassTree::elaborate_long(ClassNode* c) {
     std::vector<std::pair<std::string, ModPtr>> pass_down;
     for (const auto& r : c->redeclares)
         if (!declared_here(r.first)) pass_down.push_back(r);
+    // `redeclare model M = B;` as an element redeclares the inherited class for the bases too
+    for (const auto& el : d.elements) {
+        if (el->kind != ast::ElementKind::Class || !el->redeclare || !el->class_def ||
+            el->class_def->form == ast::ClassDef::Form::ExtendsLong)
+            continue;
+        bool outer_wins = false;
+        for (const auto& r : c->redeclares) outer_wins = outer_wins || r.first == el->name.text;
+        if (outer_wins) continue;
+        auto m = std::make_shared<Mod>();
+        m->env = Env{c, nullptr, false};
+        m->redeclare = el.get();
+        m->replaceable_again = el->replaceable;
+        m->span = el->span;
+        pass_down.emplace_back(el->name.text, m);
+    }
 
     if (d.form == ast::ClassDef::Form::ExtendsLong) {
         // `model extends X ... end X;`: the inherited X of the enclosing class is the base
@@ -564,6 +579,8 @@ void ClassTree::elaborate_long(ClassNode* c) {
             for (const ElementEntry& be : base->elements) {
                 ElementEntry e = be;
                 e.inherited = true;
+                if (el.visibility == ast::Visibility::Protected)
+                    e.visibility = ast::Visibility::Protected;  // `protected extends B;`
                 e.inherited_mod =
                     merge_mods(mod ? mod->find_ptr(be.name) : nullptr, be.inherited_mod, diags_);
                 if (const ElementEntry* old = c->find_local(be.name)) {
@@ -610,6 +627,15 @@ void ClassTree::elaborate_long(ClassNode* c) {
         }
         case ast::ElementKind::Component:
         case ast::ElementKind::Class: {
+            if (el.kind == ast::ElementKind::Component &&
+                c->restriction == ast::Restriction::Package &&
+                el.prefix.variability != ast::Variability::Constant) {
+                diags_.error("S033", el.name.span,
+                             fmt::format("package `{}` may only hold classes and constants, not "
+                                         "`{}`",
+                                         c->name, el.name.text));
+                break;
+            }
             if (el.kind == ast::ElementKind::Class &&
                 (el.name.text == "Real" || el.name.text == "Integer" ||
                  el.name.text == "Boolean" || el.name.text == "String" ||
