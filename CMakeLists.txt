@@ -15,7 +15,10 @@ option(LBRM_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(LBRM_FUZZ "build the libFuzzer targets (needs clang)" OFF)
 option(LBRM_TESTS "build the tests" ON)
 
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow=local)
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wshadow=local)  # clang 14 has no `local` flavour
+endif()
 if(LBRM_WERROR)
     add_compile_options(-Werror)
 endif()
