@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """Diagnostic registry coverage: every code registered in lang/syntax/diagnostic_codes.def
 (`DIAG(P001, "summary")`) must be expected by at least one tests/lang case
-(`// expect error: ... [P001]`), and every code a case expects must be registered.
+(`// expect error: ... [P001]`) or asserted by a unit test (the quoted code, `"P001"`, in a
+tests/unit source: for the few codes no command-line input can reach, such as the source size
+limit behind the command line's own file size check), and every code a case expects must be
+registered.
 
 Usage: check_registry.py [--def PATH] [--cases DIR]
 Exit status 0 when both hold; otherwise 1, listing the codes without a case and the unregistered
@@ -15,18 +18,19 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-DIAG_DEF = re.compile(r"^\s*DIAG\(\s*([A-Z][0-9]{3})\s*,\s*\"(.*)\"\s*\)")
+DIAG_DEF = re.compile(r"^\s*DIAG(_INTERNAL)?\(\s*([A-Z][0-9]{3})\s*,\s*\"(.*)\"\s*\)")
 EXPECT = re.compile(r"//\s*expect (?:error|warning)\S*:.*\[([A-Z][0-9]{3})\]\s*$")
 
 
 def registered_codes(path):
-    codes = {}
+    """Returns ({code: summary} of the checked codes, {code: summary} of DIAG_INTERNAL ones)."""
+    codes, internal = {}, {}
     with open(path, encoding="utf-8") as f:
         for line in f:
             m = DIAG_DEF.match(line)
             if m:
-                codes[m.group(1)] = m.group(2)
-    return codes
+                (internal if m.group(1) else codes)[m.group(2)] = m.group(3)
+    return codes, internal
 
 
 def expected_codes(cases_dir):
@@ -47,17 +51,39 @@ def expected_codes(cases_dir):
     return code_to_cases
 
 
+UNIT_CODE = re.compile(r'["\[]([A-Z][0-9]{3})["\]]')
+
+
+def unit_test_codes(unit_dir):
+    """Codes quoted in unit test sources (doctest cases that check a diagnostic's code)."""
+    code_to_files = {}
+    for dirpath, _, filenames in os.walk(unit_dir):
+        for name in sorted(filenames):
+            if not name.endswith(".cpp"):
+                continue
+            path = os.path.join(dirpath, name)
+            with open(path, encoding="utf-8", errors="replace") as f:
+                for m in UNIT_CODE.finditer(f.read()):
+                    code_to_files.setdefault(m.group(1), set()).add(
+                        os.path.relpath(path, unit_dir))
+    return code_to_files
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--def", dest="def_path",
                     default=os.path.join(ROOT, "lang", "syntax", "diagnostic_codes.def"))
     ap.add_argument("--cases", default=HERE)
+    ap.add_argument("--unit", default=os.path.join(ROOT, "tests", "unit"))
     args = ap.parse_args()
-    codes = registered_codes(args.def_path)
+    codes, internal = registered_codes(args.def_path)
     used = expected_codes(args.cases)
-    untested = sorted(c for c in codes if c not in used)
-    unregistered = sorted(c for c in used if c not in codes)
-    print(f"{len(codes)} registered codes, {len(codes) - len(untested)} expected by a case")
+    in_unit = unit_test_codes(args.unit)
+    untested = sorted(c for c in codes if c not in used and c not in in_unit)
+    unregistered = sorted(c for c in used if c not in codes and c not in internal)
+    print(f"{len(codes)} registered codes, {len(codes) - len(untested)} tested "
+          f"({sum(1 for c in codes if c in used)} by a tests/lang case, the others by unit tests); "
+          f"{len(internal)} internal: {', '.join(sorted(internal))}")
     for c in untested:
         print(f"no case expects {c} ({codes[c]})")
     for c in unregistered:
