@@ -303,9 +303,12 @@ void Flattener::translate_equation(const ast::Equation& eq, TranslateCtx& ctx,
             flat::EquationBranch fb;
             fb.condition = cond;
             bool saved = ctx.in_dynamic_if;
+            const void* saved_if = ctx.dynamic_if;
             ctx.in_dynamic_if = true;
+            ctx.dynamic_if = &eq;
             for (const auto& b : br.body) translate_equation(b, ctx, fb.body, initial);
             ctx.in_dynamic_if = saved;
+            ctx.dynamic_if = saved_if;
             kept.push_back(std::move(fb));
         }
         if (kept.empty()) return;
@@ -345,9 +348,10 @@ void Flattener::translate_equation(const ast::Equation& eq, TranslateCtx& ctx,
             return;
         }
         if (ctx.in_dynamic_if) {
-            diags.error("F010", eq.span,
-                        "when-equations cannot be inside an if-equation with a non-parameter "
-                        "condition");
+            if (reported_once.insert(ctx.dynamic_if).second)
+                diags.error("F010", eq.span,
+                            "when-equations cannot be inside an if-equation with a non-parameter "
+                            "condition");
             return;
         }
         if (initial) {

@@ -20,6 +20,7 @@
 #include <optional>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace lbrm::flatten {
@@ -54,6 +55,7 @@ struct TranslateCtx {
     std::vector<std::int64_t> end_values;
     bool in_when = false;
     bool in_dynamic_if = false;  ///< inside an if-equation with a non-parameter condition
+    const void* dynamic_if = nullptr;
     bool in_function = false;
     int loop_depth = 0;  ///< while/for statement nesting (for `break`)
 };
@@ -172,6 +174,7 @@ public:
     std::vector<std::vector<flat::ExprPtr>> var_types_cache;
     std::unordered_map<const ClassNode*, std::vector<Instance*>> inner_cache;
     std::size_t function_depth = 0;
+    std::unordered_set<const void*> reported_once;
 };
 
 }  // namespace lbrm::flatten

@@ -5,6 +5,7 @@
 #include "lang/flatten/flattener.hpp"
 
 #include "lang/expr/builder.hpp"
+#include "lang/expr/types.hpp"
 
 #include <fmt/format.h>
 
@@ -168,6 +169,8 @@ std::int32_t Flattener::function_index(ClassNode* fn, syntax::Span use) {
     scope.fn = nullptr;
     model.functions[static_cast<std::size_t>(idx)] = std::move(f);
     if (!ok) return -1;
+    if (!expr::check_function(model.functions[static_cast<std::size_t>(idx)], type_ctx, diags))
+        return -1;
     return idx;
 }
 

@@ -614,6 +614,23 @@ bool Flattener::expand(Instance* node) {
             if (e) {
                 syntax::Diagnostics quiet(lib.sources());
                 t = expr::type_of(*e, type_ctx, quiet);
+                if (!t) {
+                    // report the binding's own problem rather than a vague size error
+                    std::size_t before = diags.error_count();
+                    expr::type_of(*e, type_ctx, diags);
+                    if (diags.error_count() != before) return fail();
+                }
+                if (t && t->dims.size() > k && t->dims[k] < 0) {
+                    // a size known only by evaluation (e.g. a range with parameter bounds)
+                    auto ev = expr::try_evaluate(*e, eval_ctx);
+                    if (!ev) {
+                        std::size_t before = diags.error_count();
+                        auto v2 = eval_structural(*mod->binding, ctx, "binding");
+                        if (!v2 && diags.error_count() != before) return fail();
+                        if (v2) ev = v2;
+                    }
+                    if (ev && ev->dims.size() > k) t->dims[k] = ev->dims[k];
+                }
             }
             if (!t || t->dims.size() <= k || t->dims[k] < 0) {
                 diags.error("S030", ds.expr->span,

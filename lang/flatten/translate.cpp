@@ -760,6 +760,13 @@ flat::ExprPtr Flattener::translate_call(const ast::Expr& e, TranslateCtx& ctx) {
                 args[pos] = v;
             }
         }
+        if ((*b == flat::Builtin::Pre || *b == flat::Builtin::Edge ||
+             *b == flat::Builtin::Change) &&
+            !e.args.empty() && e.args[0] && e.args[0]->kind != ast::ExprKind::Ref) {
+            diags.error("S031", e.args[0]->span,
+                        fmt::format("the argument of `{}` must be a variable", n0));
+            return nullptr;
+        }
         if (*b == flat::Builtin::Cardinality) {
             diags.error("S001", e.span, "unsupported: cardinality");
             return nullptr;

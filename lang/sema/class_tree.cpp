@@ -627,6 +627,13 @@ void ClassTree::elaborate_long(ClassNode* c) {
         }
         case ast::ElementKind::Component:
         case ast::ElementKind::Class: {
+            if (el.kind == ast::ElementKind::Component && c->restriction == ast::Restriction::Type) {
+                diags_.error("S033", el.name.span,
+                             fmt::format("type `{}` cannot have components; it can only extend "
+                                         "a predefined type, an enumeration or an array of them",
+                                         c->name));
+                break;
+            }
             if (el.kind == ast::ElementKind::Component &&
                 c->restriction == ast::Restriction::Package &&
                 el.prefix.variability != ast::Variability::Constant) {
@@ -865,6 +872,30 @@ const ElementEntry* ClassTree::lookup_import(ClassNode* c, std::string_view name
             if (!must_be_package(pkg)) return nullptr;
             const ElementEntry* m = find_member(pkg, name);
             if (m && m->visibility == ast::Visibility::Public) {
+                // another wildcard import providing the same name makes it ambiguous (13.2.1)
+                bool after = false;
+                for (const auto& other : c->def->elements) {
+                    if (other.get() == elp.get()) {
+                        after = true;
+                        continue;
+                    }
+                    if (!after || other->kind != ast::ElementKind::Import ||
+                        other->import_kind != ast::ImportKind::Wildcard)
+                        continue;
+                    ClassNode* p2 = resolve_qualified(other->type.parts[0].name.text);
+                    for (std::size_t i = 1; p2 && i < other->type.parts.size(); ++i) {
+                        const ElementEntry* x = find_member(p2, other->type.parts[i].name.text);
+                        p2 = x && x->is_class ? class_of(*x, p2) : nullptr;
+                    }
+                    const ElementEntry* m2 = p2 && p2 != pkg ? find_member(p2, name) : nullptr;
+                    if (m2 && m2->visibility == ast::Visibility::Public) {
+                        diags_.error("S016", other->type.span,
+                                     fmt::format("`{}` is ambiguous: imported by two wildcard "
+                                                 "imports",
+                                                 name));
+                        return nullptr;
+                    }
+                }
                 if (m->is_class) *cls_out = class_of(*m, pkg);
                 return m;
             }
