@@ -18,6 +18,11 @@ std::int32_t Flattener::function_index(ClassNode* fn, syntax::Span use) {
     if (it != function_of.end()) return it->second;
     if (!tree.elaborate(fn)) return -1;
     if (fn->has_unsupported) return -1;
+    if (fn->restriction == ast::Restriction::OperatorFunction) {
+        diags.error("S001", fn->def ? fn->def->name.span : use,
+                    fmt::format("unsupported: operator function `{}`", fn->name));
+        return -1;
+    }
     if (fn->is_partial) {
         diags.error("S002", use, fmt::format("cannot call partial function `{}`", fn->name));
         return -1;

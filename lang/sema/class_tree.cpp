@@ -628,10 +628,11 @@ void ClassTree::elaborate_long(ClassNode* c) {
         case ast::ElementKind::Component:
         case ast::ElementKind::Class: {
             if (el.kind == ast::ElementKind::Component && c->restriction == ast::Restriction::Type) {
-                diags_.error("S033", el.name.span,
+                diags_.error("S033", d.name.span,
                              fmt::format("type `{}` cannot have components; it can only extend "
                                          "a predefined type, an enumeration or an array of them",
                                          c->name));
+                diags_.note(el.name.span, "component");
                 break;
             }
             if (el.kind == ast::ElementKind::Component &&
@@ -641,6 +642,14 @@ void ClassTree::elaborate_long(ClassNode* c) {
                              fmt::format("package `{}` may only hold classes and constants, not "
                                          "`{}`",
                                          c->name, el.name.text));
+                break;
+            }
+            if (el.kind == ast::ElementKind::Class && el.name.text == "equalityConstraint" &&
+                (c->restriction == ast::Restriction::Type ||
+                 c->restriction == ast::Restriction::Record)) {
+                diags_.error("S001", el.name.span,
+                             "unsupported: overdetermined connectors (`equalityConstraint`)");
+                c->has_unsupported = true;
                 break;
             }
             if (el.kind == ast::ElementKind::Class &&
@@ -986,6 +995,10 @@ std::vector<std::string> ClassTree::visible_names(ClassNode* start, bool classes
 
 void ClassTree::report_unknown(const char* code, const char* what, const ast::Name& name,
                                ClassNode* scope, bool classes) {
+    if (name.text == "ExternalObject") {
+        diags_.error("S001", name.span, "unsupported: external objects (`ExternalObject`)");
+        return;
+    }
     diags_.error(code, name.span, fmt::format("unknown {} `{}`", what, name.text));
     std::size_t best = 3;
     std::string best_name;
