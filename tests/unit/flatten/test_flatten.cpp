@@ -203,3 +203,111 @@ end M;
     CHECK(!r.ok);
     CHECK(has(r.diags, "cyclic parameter binding"));
 }
+
+TEST_CASE("redeclare, inner/outer, conditional components") {
+    auto r = run(R"(
+model A
+  Real x = 1;
+end A;
+model B
+  Real x = 2;
+  Real y = 3;
+end B;
+model Holder
+  replaceable A m;
+end Holder;
+model World
+  parameter Real g = 9.81;
+end World;
+model Body
+  outer World world;
+  Real f = world.g;
+end Body;
+model Top
+  Holder h(redeclare B m);
+  inner World world(g = 1.5);
+  Body b;
+  parameter Boolean use = false;
+  A opt if use;
+end Top;
+)",
+                 "Top");
+    INFO(r.diags);
+    REQUIRE(r.ok);
+    CHECK(has(r.flat, "Real h.m.y;"));
+    CHECK(has(r.flat, "parameter Real world.g = 1.5;"));
+    CHECK(has(r.flat, "b.f = world.g;"));
+    CHECK(!has(r.flat, "opt"));
+}
+
+TEST_CASE("functions are translated and evaluated for structure") {
+    auto r = run(R"(
+function twice
+  input Integer n;
+  output Integer m;
+algorithm
+  m := 2 * n;
+end twice;
+model M
+  parameter Integer n = twice(2);
+  Real x[n];
+equation
+  x = fill(1.0, n);
+end M;
+)",
+                 "M");
+    INFO(r.diags);
+    REQUIRE(r.ok);
+    CHECK(has(r.flat, "Real x[4];"));
+    CHECK(r.counts.equations == 4);
+}
+
+TEST_CASE("modifiers: final and protected are enforced") {
+    auto r = run(R"(
+model A
+  final parameter Real k = 1;
+protected
+  parameter Real p = 2;
+end A;
+model M
+  A a(k = 2);
+end M;
+)",
+                 "M");
+    CHECK(!r.ok);
+    CHECK(has(r.diags, "final"));
+    auto r2 = run(R"(
+model A
+protected
+  parameter Real p = 2;
+end A;
+model M
+  A a(p = 3);
+end M;
+)",
+                  "M");
+    CHECK(!r2.ok);
+    CHECK(has(r2.diags, "protected"));
+}
+
+TEST_CASE("connector compatibility is checked") {
+    auto r = run(R"(
+connector P
+  Real v;
+  flow Real i;
+end P;
+connector Q
+  Real v;
+  flow Real j;
+end Q;
+model M
+  P p;
+  Q q;
+equation
+  connect(p, q);
+end M;
+)",
+                 "M");
+    CHECK(!r.ok);
+    CHECK(has(r.diags, "incompatible connectors `p` and `q`"));
+}
