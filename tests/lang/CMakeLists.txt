@@ -9,6 +9,20 @@ if(NOT LBRM_PYTHON)
     set(LBRM_PYTHON ${Python3_EXECUTABLE} CACHE FILEPATH "python3 for the test runners" FORCE)
 endif()
 
+# Known failures: cases whose expectation is right and lbrm is not yet (one `folder/case.lbr  why`
+# a line). They run with WILL_FAIL, so a case that starts passing fails until it leaves the list.
+set(known_failures)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/known_failures.txt)
+    file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/known_failures.txt lines)
+    foreach(line ${lines})
+        if(line MATCHES "^([^# \t][^ \t]*\\.lbr)")
+            list(APPEND known_failures ${CMAKE_MATCH_1})
+        endif()
+    endforeach()
+endif()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${CMAKE_CURRENT_SOURCE_DIR}/known_failures.txt)
+
 file(GLOB_RECURSE lang_cases CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
      ${CMAKE_CURRENT_SOURCE_DIR}/*.lbr)
 foreach(case ${lang_cases})
@@ -22,6 +36,9 @@ foreach(case ${lang_cases})
                      --lbrm $<TARGET_FILE:lbrm> ${CMAKE_CURRENT_SOURCE_DIR}/${case}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     set_tests_properties(lang.${name} PROPERTIES LABELS lang TIMEOUT 120)
+    if(case IN_LIST known_failures)
+        set_tests_properties(lang.${name} PROPERTIES WILL_FAIL TRUE LABELS "lang;known-failure")
+    endif()
 endforeach()
 
 # Every registered diagnostic code has a case, and every code a case expects is registered.
