@@ -121,9 +121,10 @@ ExprPtr negate_literal(const ExprPtr& e) {
     const Value& v = *e->value;
     return v.type == ScalarType::Real ? R(-v.reals[0]) : I(-v.ints[0]);
 }
-ExprPtr normalize(const ExprPtr& e) {
+ExprPtr normalize(const ExprPtr& e);
+ExprPtr normalize_once(const ExprPtr& e) {
     std::vector<ExprPtr> args;
-    for (const auto& a : e->args) args.push_back(normalize(a));
+    for (const auto& a : e->args) args.push_back(normalize_once(a));
     ExprPtr n = with_args(*e, args);
     if (n->kind == ExprKind::Unary && n->op == Op::Neg) {
         const ExprPtr& a = n->args[0];
@@ -134,11 +135,22 @@ ExprPtr normalize(const ExprPtr& e) {
         (n->op == Op::Mul || n->op == Op::Div || n->op == Op::ElemMul || n->op == Op::ElemDiv)) {
         const ExprPtr& l = n->args[0];
         if (l->kind == ExprKind::Unary && l->op == Op::Neg)
-            return normalize(unary(Op::Neg, bin(n->op, l->args[0], n->args[1])));
+            return normalize_once(unary(Op::Neg, bin(n->op, l->args[0], n->args[1])));
         if (negative_literal(l))
-            return normalize(unary(Op::Neg, bin(n->op, negate_literal(l), n->args[1])));
+            return normalize_once(unary(Op::Neg, bin(n->op, negate_literal(l), n->args[1])));
     }
     return n;
+}
+// A rewrite deep in the tree (a sign pulled out of a product) can enable one above it (a double
+// negation), so apply the identities until nothing changes.
+ExprPtr normalize(const ExprPtr& e) {
+    ExprPtr current = e;
+    for (int i = 0; i < 64; ++i) {
+        ExprPtr next = normalize_once(current);
+        if (same_expr(*next, *current)) return next;
+        current = next;
+    }
+    return current;
 }
 
 struct Gen {
@@ -149,19 +161,28 @@ struct Gen {
         if (depth == 0 || pick(4) == 0) {
             switch (pick(4)) {
             case 0: return var(pick(5));
-            case 1: return I(pick(7) - 3);
+            case 1: {  // no 0: `-0` and `0` are the same Integer, so its sign cannot round trip
+                int k = pick(6) - 3;
+                return I(k >= 0 ? k + 1 : k);
+            }
             case 2: return R((pick(9) - 4) * 0.5);
             default: return var(pick(5));
             }
         }
         switch (pick(9)) {
         case 0: return unary(Op::Neg, numeric(depth - 1));
-        case 1: return if_expr({boolean_expr(depth - 1), numeric(depth - 1), numeric(depth - 1)});
+        case 1: {  // sequenced: argument evaluation order is unspecified (g++ and clang differ)
+            ExprPtr c = boolean_expr(depth - 1);
+            ExprPtr t = numeric(depth - 1);
+            return if_expr({c, t, numeric(depth - 1)});
+        }
         case 2: return fn(Builtin::Sin, {numeric(depth - 1)});
         default: {
             static const Op ops[] = {Op::Add, Op::Sub,     Op::Mul,     Op::Div,
                                      Op::Pow, Op::ElemAdd, Op::ElemSub, Op::ElemMul};
-            return bin(ops[pick(8)], numeric(depth - 1), numeric(depth - 1));
+            Op op = ops[pick(8)];
+            ExprPtr a = numeric(depth - 1);
+            return bin(op, a, numeric(depth - 1));
         }
         }
     }
@@ -170,11 +191,16 @@ struct Gen {
         switch (pick(4)) {
         case 0: return unary(Op::Not, boolean_expr(depth - 1));
         case 1:
-            return bin(pick(2) ? Op::And : Op::Or, boolean_expr(depth - 1),
-                       boolean_expr(depth - 1));
+        {
+            Op op = pick(2) ? Op::And : Op::Or;
+            ExprPtr a = boolean_expr(depth - 1);
+            return bin(op, a, boolean_expr(depth - 1));
+        }
         default: {
             static const Op rel[] = {Op::Lt, Op::Le, Op::Gt, Op::Ge, Op::Eq, Op::Ne};
-            return bin(rel[pick(6)], numeric(depth - 1), numeric(depth - 1));
+            Op op = rel[pick(6)];
+            ExprPtr a = numeric(depth - 1);
+            return bin(op, a, numeric(depth - 1));
         }
         }
     }
