@@ -494,6 +494,16 @@ void ClassTree::elaborate_long(ClassNode* c) {
         switch (el.kind) {
         case ast::ElementKind::Import: break;
         case ast::ElementKind::Extends: {
+            if (el.type.parts.size() == 1 && el.type.parts[0].name.text == "ExternalObject") {
+                // 12.9.7: a class extending ExternalObject is an external object class; the
+                // whole class is outside the subset, so report it at the class and mark it
+                diags_.error("S001", d.name.span,
+                             fmt::format("unsupported: external objects (`{}` extends "
+                                         "`ExternalObject`)",
+                                         c->name));
+                c->has_unsupported = true;
+                break;
+            }
             ClassNode* base = nullptr;
             // the base name is looked up without the inherited elements of this class (5.6.1)
             {
