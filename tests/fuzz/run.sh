@@ -1,10 +1,14 @@
 #!/bin/sh
-# Fuzzes the parser with libFuzzer for SECONDS (default 60), seeded with the Modelica compliance
-# suite. Fails on any crash, sanitizer report, timeout or out-of-memory. Usage:
-#   tests/fuzz/run.sh [SECONDS]
-# Longer runs: tests/fuzz/run.sh 3600 (the corpus in build/fuzz/corpus grows across runs).
+# Fuzzes the parser (fuzz_parser) and then the whole front end (fuzz_frontend: parse + flatten)
+# with libFuzzer, SECONDS each (default 60), seeded with the Modelica compliance suite. Fails on
+# any crash, sanitizer report, timeout or out-of-memory. Usage:
+#   tests/fuzz/run.sh [SECONDS] [TARGET...]
+# Longer runs: tests/fuzz/run.sh 3600 fuzz_frontend (each target's corpus in
+# build/fuzz/corpus-TARGET grows across runs).
 set -eu
 seconds=${1:-60}
+if [ $# -gt 0 ]; then shift; fi
+targets=${*:-fuzz_parser fuzz_frontend}
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=${LBRM_FUZZ_BUILD:-$root/build/fuzz}
 shared=${LBRM_SHARED_DIR:-$root/../shared}
@@ -12,11 +16,11 @@ shared=${LBRM_SHARED_DIR:-$root/../shared}
 CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$build" -DLBRM_FUZZ=ON -DLBRM_TESTS=ON \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo >"$build.configure.log" 2>&1 ||
     { cat "$build.configure.log"; exit 1; }
-cmake --build "$build" --target fuzz_parser -j2
+# shellcheck disable=SC2086 # word splitting of the target list is intended
+cmake --build "$build" --target $targets -j2
 
-corpus=$build/corpus
 seeds=$build/seeds
-mkdir -p "$corpus" "$seeds"
+mkdir -p "$seeds"
 suite=$shared/conformance/modelica-compliance
 if [ -d "$suite" ]; then
     # one seed per file, named by content so reruns do not duplicate
@@ -28,5 +32,10 @@ else
 fi
 
 cd "$build/tests/fuzz"
-./fuzz_parser -max_len=65536 -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-    -print_final_stats=1 "$corpus" "$seeds"
+for target in $targets; do
+    corpus=$build/corpus-$target
+    mkdir -p "$corpus"
+    echo "fuzzing $target for $seconds s"
+    "./$target" -max_len=65536 -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+        -print_final_stats=1 "$corpus" "$seeds"
+done
