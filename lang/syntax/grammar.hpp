@@ -139,9 +139,10 @@ struct implicit_class_end {
     }
 };
 
-/// A `;` missing at the end of a line: reports the error of `Semi` at the end of the previous
-/// token and succeeds without consuming, so the next line parses as the next item (the usual
-/// typo loses nothing). Fails where the next token is on the same line (normal recovery).
+/// A `;` missing at the end of a line: reports the error of `Semi` at the token found instead
+/// (with a note at the end of the previous token) and succeeds without consuming, so the next
+/// line parses as the next item (the usual typo loses nothing). Fails where the next token is on
+/// the same line (normal recovery).
 template <typename Semi>
 struct missing_semi {
     using rule_t = missing_semi;

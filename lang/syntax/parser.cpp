@@ -369,6 +369,106 @@ std::uint32_t skip_to_sync(ParseState &st, std::uint32_t at, Sync sync) {
     return fallback;
 }
 
+/// The end of the word or quoted identifier at `at` (`at` itself when there is none).
+std::uint32_t name_end(const std::string &t, std::uint32_t at) {
+    const auto n = static_cast<std::uint32_t>(t.size());
+    if (at < n && t[at] == '\'') {
+        std::uint32_t j = at + 1;
+        while (j < n && t[j] != '\'' && t[j] != '\n')
+            j += (t[j] == '\\') ? 2 : 1;
+        return std::min(n, j + 1);
+    }
+    std::uint32_t j = at;
+    while (j < n && is_word(t[j]))
+        ++j;
+    return j;
+}
+
+bool is_restriction(std::string_view w) {
+    return w == "class" || w == "model" || w == "record" || w == "block" || w == "connector" ||
+           w == "type" || w == "package" || w == "function" || w == "operator";
+}
+
+/// Whether the item at `at` is a class definition: element prefixes, then a restriction.
+bool starts_class_definition(ParseState &st, std::uint32_t at) {
+    const std::string &t = st.text;
+    std::uint32_t i = skip_ws_quietly(st, at);
+    for (;;) {
+        const std::uint32_t j = name_end(t, i);
+        if (j == i || t[i] == '\'') return false;
+        std::string_view w(t.data() + i, j - i);
+        if (is_restriction(w)) return true;
+        if (w != "redeclare" && w != "final" && w != "inner" && w != "outer" &&
+            w != "replaceable" && w != "encapsulated" && w != "partial" && w != "expandable" &&
+            w != "pure" && w != "impure")
+            return false;
+        i = skip_ws_quietly(st, j);
+    }
+}
+
+/// Skips a class definition that failed on the nesting limit, together with all the classes
+/// nested in it: counts the long class definitions opened (a restriction keyword and a name not
+/// followed by `=`) against the `end Name` that close them, and stops after the `;` of the
+/// closing that balances the first opening, or before an `end` of an enclosing class. Without
+/// this, the `end`s of the over-deep classes would be matched against the enclosing classes
+/// one by one, each a false "does not match" error.
+std::uint32_t skip_over_deep_class(ParseState &st, std::uint32_t at) {
+    const std::string &t = st.text;
+    const auto n = static_cast<std::uint32_t>(t.size());
+    std::uint32_t i = skip_ws_quietly(st, at);
+    std::size_t open = 0;
+    int brackets = 0; // a `function` inside brackets is a partial application, not a class
+    while (i < n) {
+        const char c = t[i];
+        std::uint32_t next = i + 1;
+        if (c == '(' || c == '{' || c == '[') {
+            ++brackets;
+        } else if (c == ')' || c == '}' || c == ']') {
+            brackets = std::max(0, brackets - 1);
+        } else if (c == '"') {
+            std::uint32_t j = i + 1;
+            while (j < n && t[j] != '"')
+                j += (t[j] == '\\') ? 2 : 1;
+            next = std::min(n, j + 1);
+        } else if (c == '\'' || is_word(c)) {
+            next = name_end(t, i);
+            std::string_view w(t.data() + i, next - i);
+            if (c != '\'' && brackets == 0 && is_restriction(w)) {
+                std::uint32_t k = skip_ws_quietly(st, next);
+                const std::uint32_t k_end = name_end(t, k);
+                std::string_view after(t.data() + k, k_end - k);
+                // `operator record`, `operator function`: the second keyword counts
+                const bool prefix = w == "operator" && (after == "record" || after == "function");
+                if (!prefix && k_end > k) {
+                    const std::uint32_t eq = skip_ws_quietly(st, k_end);
+                    // a short class definition (`type T = Real;`) has no `end`
+                    if (after == "extends" || eq >= n || t[eq] != '=') ++open;
+                    next = k_end;
+                }
+            } else if (c != '\'' && w == "end") {
+                const std::uint32_t k = skip_ws_quietly(st, next);
+                const std::uint32_t k_end = name_end(t, k);
+                std::string_view after(t.data() + k, k_end - k);
+                const bool block = after == "if" || after == "for" || after == "when" ||
+                                   after == "while";
+                if (k_end > k && !(k < n && t[k] >= '0' && t[k] <= '9')) {
+                    if (!block) {
+                        if (open == 0) return i; // the `end` of an enclosing class
+                        --open;
+                        if (open == 0) {
+                            const std::uint32_t semi = skip_ws_quietly(st, k_end);
+                            return semi < n && t[semi] == ';' ? semi + 1 : k_end;
+                        }
+                    }
+                    next = k_end;
+                }
+            }
+        }
+        i = skip_ws_quietly(st, next);
+    }
+    return n;
+}
+
 } // namespace
 
 template <Sync S, typename R>
@@ -391,6 +491,9 @@ bool recover<S, R>::match(ParseInput &in, ParseState &st) {
         std::uint32_t to = 0;
         if (e.code == "P004" || e.code == "P005" || e.code == "P019") {
             to = static_cast<std::uint32_t>(st.text.size()); // the rest is inside the token
+        } else if (e.code == "P013" && S != Sync::Equation &&
+                   starts_class_definition(st, offset_of(start, st))) {
+            to = skip_over_deep_class(st, offset_of(start, st));
         } else {
             to = skip_to_sync(st, offset_of(start, st), S);
         }
@@ -409,8 +512,11 @@ bool missing_semi<Semi>::match(ParseInput& in, ParseState& st) {
     const std::uint32_t at = offset_of(in.current(), st);
     const std::uint32_t prev = st.token_end(at);
     if (at >= st.text.size() || st.text.find('\n', prev) >= at) return false;  // same line
+    // the error is where the `;` was found missing (the message names that token); the note
+    // shows where it belongs
     SyntaxError e = detail::syntax_error<Semi>(st, at);
-    e.span = st.span(prev, prev + 1);
+    e.notes.push_back(
+        DiagnosticNote{st.span(prev, prev + 1), "the previous line ends without `;`"});
     st.report(e);
     return true;
 }

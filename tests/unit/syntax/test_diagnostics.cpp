@@ -178,9 +178,15 @@ end N;
     std::vector<std::uint32_t> lines;
     for (const auto &d : p->diags->all())
         lines.push_back(p->sources.file(p->file).line_col(d.span.begin).line);
-    CHECK(lines == std::vector<std::uint32_t>{2, 3, 5, 7, 9});
+    CHECK(lines == std::vector<std::uint32_t>{2, 4, 5, 7, 9});
+    // `Real y` lacks its `;` at the end of the line: reported at the token found instead, with a
+    // note at the end of line 3
+    REQUIRE(p->diags->all().size() == 5);
+    REQUIRE(p->diags->all()[1].notes.size() == 1);
+    CHECK(p->diags->all()[1].notes[0].message == "the previous line ends without `;`");
+    CHECK(p->sources.file(p->file).line_col(p->diags->all()[1].notes[0].span.begin).line == 3);
     REQUIRE(p->def.classes.size() == 2);
-    // `Real y` lacks its `;` at the end of the line: reported there, and y is kept
+    // y is kept
     REQUIRE(p->def.classes[0]->elements.size() == 2);
     CHECK(p->def.classes[0]->elements[0]->name.text == "y");
     CHECK(p->def.classes[0]->equations.at(0).equations.size() == 1); // y = 2

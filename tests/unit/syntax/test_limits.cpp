@@ -65,6 +65,21 @@ TEST_CASE("nesting 100,000 deep is one error, not a stack overflow") {
     CHECK(codes_of(*e) == "P013");
 }
 
+TEST_CASE("classes nested past the limit are skipped as a whole, with their ends") {
+    ParseLimits limits;
+    limits.max_nesting = 5;
+    std::string text;
+    for (int i = 0; i < 40; ++i)
+        text += "model M" + std::to_string(i) + " type T" + std::to_string(i) + " = Real; ";
+    for (int i = 39; i >= 0; --i)
+        text += "end M" + std::to_string(i) + "; ";
+    auto p = parse(text + "model N Real z = ; end N;", limits);
+    CHECK(codes_of(*p) == "P013 P001"); // the limit, then the next class still parses
+    REQUIRE(p->def.classes.size() == 2);
+    CHECK(p->def.classes[0]->name.text == "M0");
+    CHECK(p->def.classes[1]->name.text == "N");
+}
+
 TEST_CASE("the default nesting limit is reachable without exhausting the stack") {
     ParseLimits limits;
     std::string deep = "model M Real y = " + parens(limits.max_nesting - 1) + "; end M;";
