@@ -527,6 +527,18 @@ void Flattener::translate_statements(const std::vector<ast::Statement>& body, Tr
         case ast::StatementKind::Assign: {
             if (!st.lhs || !st.rhs) break;
             auto l = translate(*st.lhs, ctx);
+            if (l) {
+                // time is a built-in variable that only the simulator advances (3.6.7)
+                bool to_time = l->kind == flat::ExprKind::Time;
+                if (l->kind == flat::ExprKind::Tuple)
+                    for (const auto& a : l->args)
+                        if (a && a->kind == flat::ExprKind::Time) to_time = true;
+                if (to_time) {
+                    diags.error("F005", st.lhs->span,
+                                "assignment to `time`; the built-in variable cannot be assigned");
+                    break;
+                }
+            }
             auto r = l ? translate(*st.rhs, ctx) : nullptr;
             if (!l || !r) break;
             if (ctx.fn) {
