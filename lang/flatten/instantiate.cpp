@@ -917,6 +917,9 @@ std::optional<expr::Value> Flattener::package_constant(const ElementEntry* entry
     const ast::Element* el = entry->element;
     if (!el) return std::nullopt;
     if (el->prefix.variability != ast::Variability::Constant) {
+        // a non-constant declared in a package is already an error at its declaration (S033)
+        if (entry->scope && entry->scope->restriction == ast::Restriction::Package)
+            return std::nullopt;
         diags.error("S014", use,
                     fmt::format("`{}` is found in an enclosing class but is not a constant",
                                 entry->name));

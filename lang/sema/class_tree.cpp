@@ -652,7 +652,7 @@ void ClassTree::elaborate_long(ClassNode* c) {
                              fmt::format("package `{}` may only hold classes and constants, not "
                                          "`{}`",
                                          c->name, el.name.text));
-                break;
+                // kept as a member so that uses of it add no "unknown" follow-on errors
             }
             if (el.kind == ast::ElementKind::Class && el.name.text == "equalityConstraint" &&
                 (c->restriction == ast::Restriction::Type ||
