@@ -468,6 +468,18 @@ std::optional<flat::FlatModel> Flattener::run(std::string_view class_name) {
         return std::nullopt;
     }
     model.name = root_cls->name;
+    // operator functions (overloaded operators, chapter 14) are outside the subset: one declared
+    // in the file of the checked class is reported even when unused, never silently ignored
+    if (root_cls->def && root_cls->def->name.span.valid() &&
+        root_cls->def->name.span.file < lib.sources().size()) {
+        const std::string& path = lib.sources().file(root_cls->def->name.span.file).path();
+        for (const std::string& q : lib.classes_of_file(path)) {
+            ClassNode* n = tree.resolve_qualified(q);
+            if (n && n->def && n->def->restriction == ast::Restriction::OperatorFunction)
+                diags.error("S001", n->def->name.span, "unsupported: operator functions");
+        }
+        if (diags.error_count() != errors_before) return std::nullopt;
+    }
     if (!tree.elaborate(root_cls)) return std::nullopt;
     if (root_cls->builtin != BuiltinType::None) {
         diags.error("S002", root_cls->def ? root_cls->def->name.span : syntax::Span{},
