@@ -19,6 +19,14 @@ using sema::InstKind;
 
 namespace {
 
+/// Argument `pos` of a call (assert, terminate, reinit), given positionally or by `name`.
+const ast::Expr* call_argument(const ast::Expr& call, std::size_t pos, const char* name) {
+    if (pos < call.args.size()) return call.args[pos].get();
+    for (const auto& na : call.named)
+        if (na.name.text == name) return na.value.get();
+    return nullptr;
+}
+
 std::int32_t equation_size(const flat::Equation& e) {
     switch (e.kind) {
     case flat::EquationKind::Equal:
@@ -382,12 +390,7 @@ void Flattener::translate_equation(const ast::Equation& eq, TranslateCtx& ctx,
         if (!eq.lhs || eq.lhs->kind != ast::ExprKind::Call) return;
         const ast::Expr& call = *eq.lhs;
         std::string name = call.ref.parts.size() == 1 ? call.ref.parts[0].name.text : "";
-        auto arg = [&](std::size_t pos, const char* nm) -> const ast::Expr* {
-            if (pos < call.args.size()) return call.args[pos].get();
-            for (const auto& na : call.named)
-                if (na.name.text == nm) return na.value.get();
-            return nullptr;
-        };
+        auto arg = [&](std::size_t pos, const char* nm) { return call_argument(call, pos, nm); };
         if (name == "assert") {
             const ast::Expr* c = arg(0, "condition");
             const ast::Expr* m = arg(1, "message");
@@ -628,11 +631,8 @@ void Flattener::translate_statements(const std::vector<ast::Statement>& body, Tr
             if (!st.lhs || st.lhs->kind != ast::ExprKind::Call) break;
             const ast::Expr& call = *st.lhs;
             std::string name = call.ref.parts.size() == 1 ? call.ref.parts[0].name.text : "";
-            auto arg = [&](std::size_t pos, const char* nm) -> const ast::Expr* {
-                if (pos < call.args.size()) return call.args[pos].get();
-                for (const auto& na : call.named)
-                    if (na.name.text == nm) return na.value.get();
-                return nullptr;
+            auto arg = [&](std::size_t pos, const char* nm) {
+                return call_argument(call, pos, nm);
             };
             flat::Statement s;
             s.span = st.span;
