@@ -65,8 +65,12 @@ lbrm_module(lbrm_syntax DIRS lang/syntax DEPS taocpp::pegtl fmt::fmt)
 lbrm_module(lbrm_library DIRS lang/library DEPS lbrm_syntax)
 lbrm_module(lbrm_expr DIRS lang/expr DEPS lbrm_syntax)
 lbrm_module(lbrm_flatten DIRS lang/sema lang/flatten DEPS lbrm_library lbrm_expr)
+# Symbolic reduction, layered: symbolic (expression DAG) and graph (pure graph algorithms) <- dae.
+lbrm_module(lbrm_symbolic DIRS lang/symbolic DEPS lbrm_expr)
+lbrm_module(lbrm_graph DIRS lang/graph)
+lbrm_module(lbrm_dae DIRS lang/dae DEPS lbrm_symbolic lbrm_graph lbrm_flatten Eigen3::Eigen)
 add_library(lbrm_lang INTERFACE)
-target_link_libraries(lbrm_lang INTERFACE lbrm_flatten Eigen3::Eigen)
+target_link_libraries(lbrm_lang INTERFACE lbrm_dae lbrm_flatten Eigen3::Eigen)
 
 file(GLOB LBRM_CLI_SOURCES CONFIGURE_DEPENDS runtime/cli/*.cpp)
 list(FILTER LBRM_CLI_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")

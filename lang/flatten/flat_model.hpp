@@ -131,6 +131,14 @@ struct FunctionVar {
     Span span;
 };
 
+/// `annotation(derivative(order = k, noDerivative = u, zeroDerivative = v) = g)` of a function.
+struct DerivativeAnnotation {
+    std::int32_t function = -1;  ///< g, into FlatModel::functions
+    std::int32_t order = 1;
+    std::vector<std::string> no_derivative;    ///< input names
+    std::vector<std::string> zero_derivative;  ///< input names
+};
+
 struct Function {
     std::string name;  ///< fully qualified
     std::vector<FunctionVar> locals;  ///< inputs first in declaration order, then the others
@@ -138,6 +146,7 @@ struct Function {
     std::vector<std::int32_t> outputs;  ///< local slots, in order
     std::vector<Statement> body;
     bool impure = false;
+    std::vector<DerivativeAnnotation> derivatives;  ///< by increasing order
     Span span;
 };
 

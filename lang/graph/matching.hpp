@@ -1,0 +1,33 @@
+// Maximum bipartite matching: Hopcroft-Karp (O(E sqrt(V)), iterative, no recursion so that chains
+// of 10^6 equations do not overflow the stack), started from a cheap greedy matching (Karp-Sipser:
+// degree-one rows first, then any free column).
+#pragma once
+
+#include "lang/graph/bipartite.hpp"
+
+#include <cstdint>
+#include <functional>
+
+namespace lbrm::graph {
+
+struct MatchingStats {
+    std::int32_t warm_start_size = 0;  ///< pairs found by the greedy start
+    std::int32_t phases = 0;           ///< Hopcroft-Karp BFS phases
+};
+
+/// A maximum matching of g. `warm` (optional) is a valid partial matching to start from (e.g. the
+/// matching before index reduction added rows). `allowed(column)` (optional) excludes columns,
+/// e.g. variables that are not unknowns of this step.
+Matching maximum_matching(const Bipartite& g, const Matching* warm = nullptr,
+                          MatchingStats* stats = nullptr,
+                          const std::function<bool(std::int32_t)>& allowed = {});
+
+/// Tries to extend `m` by one augmenting path from free row `row`, over allowed columns only;
+/// on failure, fills `visited_rows` and `visited_columns` with what the search reached (the
+/// rows and columns Pantelides colours). Iterative DFS.
+bool augment_from(const Bipartite& g, Matching& m, std::int32_t row,
+                  const std::function<bool(std::int32_t)>& allowed,
+                  std::vector<std::int32_t>* visited_rows = nullptr,
+                  std::vector<std::int32_t>* visited_columns = nullptr);
+
+}  // namespace lbrm::graph

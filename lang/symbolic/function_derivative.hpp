@@ -1,0 +1,42 @@
+// Derivatives of user functions, for the chain rule through calls (differentiate.hpp).
+//
+// If the function has a `derivative` annotation (Modelica 12.7.1: `annotation(derivative = f_d)`,
+// optionally `derivative(order = 2) = ...`, `noDerivative = u`, `zeroDerivative = k`), it is used
+// as declared: f_d's inputs are f's inputs followed by the derivatives of f's Real inputs that are
+// not noDerivative/zeroDerivative, in order; its outputs are the derivatives of f's Real outputs.
+// Otherwise the function's algorithm is differentiated (forward mode, source to source): a new
+// flat::Function `f.$der` is appended to the model with inputs (f's inputs, then one derivative
+// input per Real input, same shape) and outputs (one derivative per Real output, same shape);
+// every Real local v gets a companion `$der.v`, and each assignment v := e becomes
+// `$der.v := d(e); v := e`, through if/for/while, array expressions and nested calls (which are
+// derived in turn). Impure functions cannot be derived (external functions are rejected by flattening).
+#pragma once
+
+#include "lang/flatten/flat_model.hpp"
+#include "lang/symbolic/differentiate.hpp"
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+namespace lbrm::symbolic {
+
+/// Derives functions of one flat model on demand, each once. Holds a reference to the model,
+/// whose `functions` it appends to (indices of existing functions stay valid).
+class FunctionDeriver {
+public:
+    explicit FunctionDeriver(flat::FlatModel& model) : model_(model) {}
+
+    /// The derivative of function f (annotation or derived algorithm), or nullptr with the reason
+    /// in `why` (e.g. "function `f` is impure", "`f` has a `while` loop whose condition depends on a
+    /// Real input" is fine: loops are kept; "assignment to an array element with a subscript that
+    /// depends on a Real" is not differentiable as written).
+    const FunctionDerivative* derive(std::int32_t f, std::string& why);
+
+private:
+    flat::FlatModel& model_;
+    std::map<std::int32_t, FunctionDerivative> derived_;
+    std::map<std::int32_t, std::string> failed_;
+};
+
+}  // namespace lbrm::symbolic
