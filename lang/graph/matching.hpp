@@ -11,7 +11,7 @@
 namespace lbrm::graph {
 
 struct MatchingStats {
-    std::int32_t warm_start_size = 0;  ///< pairs found by the greedy start
+    std::int32_t warm_start_size = 0;  ///< pairs before Hopcroft-Karp (kept warm pairs + greedy)
     std::int32_t phases = 0;           ///< Hopcroft-Karp BFS phases
 };
 
@@ -22,9 +22,13 @@ Matching maximum_matching(const Bipartite& g, const Matching* warm = nullptr,
                           MatchingStats* stats = nullptr,
                           const std::function<bool(std::int32_t)>& allowed = {});
 
-/// Tries to extend `m` by one augmenting path from free row `row`, over allowed columns only;
-/// on failure, fills `visited_rows` and `visited_columns` with what the search reached (the
-/// rows and columns Pantelides colours). Iterative DFS.
+/// Tries to extend `m` by one augmenting path from free row `row`, over allowed columns only
+/// (`allowed` empty = all). On failure, fills `visited_rows` and `visited_columns` with what the
+/// search reached (the rows and columns Pantelides colours: `row`, every allowed column of a
+/// reached row, and the rows matched to those), in visiting order; on success they are emptied.
+/// `m` is first grown with unmatched entries to g's rows and columns (Pantelides adds both).
+/// Throws std::invalid_argument if `row` is already matched. Iterative DFS, cost of what it
+/// reaches.
 bool augment_from(const Bipartite& g, Matching& m, std::int32_t row,
                   const std::function<bool(std::int32_t)>& allowed,
                   std::vector<std::int32_t>* visited_rows = nullptr,
