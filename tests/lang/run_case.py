@@ -27,8 +27,13 @@ Expectation syntax (each is a `//` line comment; see tests/lang/README.md for ex
   //
         The exact `lbrm flatten` output (golden), up to a bare `//` line or the first line that is
         not a comment. Blank lines and trailing spaces of the output are not compared.
+  // expect reduced:
+  // <line of the reduced DAE>
+  //
+        The exact `lbrm flatten --reduced` output (golden), same block rules as `expect flat:`.
   // expect counts: unknowns=3 equations=3 states=1 parameters=2
-        The counts printed by `lbrm check` (only the keys given are compared).
+        The counts printed by `lbrm check` (only the keys given are compared); also aliases,
+        selected_states, dummy_derivatives, blocks, solver_unknowns (after reduction).
   // expect exit: N            the exit code (default 0, or 65 when errors are expected)
   // expect stdout~: TEXT      stdout (of the last command run) contains TEXT
   // expect stdout!~: TEXT     stdout does not contain TEXT
@@ -50,11 +55,11 @@ Expectation syntax (each is a `//` line comment; see tests/lang/README.md for ex
                                the expression evaluates to, e.g. `"(" * 100000`. Locations then
                                refer to the generated file.
 
-  Which command runs: `flatten` if the case has `expect flat:`, `check` if it has `expect counts:`
-  (both if both), otherwise `check`.
+  Which command runs: `flatten` if the case has `expect flat:`, `flatten --reduced` if it has
+  `expect reduced:`, `check` if it has `expect counts:` or neither block, each that applies.
 
 Usage:  run_case.py --lbrm PATH [--update] CASE.lbr...
-  --update rewrites the `expect flat:` and `expect counts:` blocks of the given cases from lbrm's
+  --update rewrites the `expect flat:`, `expect reduced:` and `expect counts:` blocks of the given cases from lbrm's
   actual output (review the result with `git diff` before committing).
 Exit status: 0 when every case passes, 1 otherwise (with a readable report).
 """
@@ -73,7 +78,7 @@ TIMEOUT_SECONDS = 60
 EXPECT_DIAG = re.compile(
     r"^\s*//\s*expect (?P<sev>error|warning)(?P<sub>~)?(?:@(?P<loc>[^:\s]+(?::\d+)?))?:\s?"
     r"(?P<body>.*?)\s*$")
-EXPECT_OTHER = re.compile(r"^\s*//\s*expect (?P<key>flat|counts|exit|stdout~|stdout!~|stderr~|stderr!~):\s?(?P<body>.*?)\s*$")
+EXPECT_OTHER = re.compile(r"^\s*//\s*expect (?P<key>flat|reduced|counts|exit|stdout~|stdout!~|stderr~|stderr!~):\s?(?P<body>.*?)\s*$")
 DIRECTIVE = re.compile(r"^\s*//\s*(?P<key>args|run|env|input|generate|allow):\s?(?P<body>.*?)\s*$")
 ANY_EXPECT = re.compile(r"^\s*//\s*expect\b")
 EXPECT_OR_ALLOW = re.compile(r"^\s*//\s*(?:expect\b|allow:)")
@@ -84,7 +89,8 @@ DIAG_LINE = re.compile(
     r"^(?:(?P<file>.+?):(?P<line>\d+):(?P<col>\d+): )?(?P<sev>error|warning): (?P<msg>.*?)"
     r"(?: \[(?P<code>[A-Z][0-9]{3})\])?\s*$")
 
-COUNT_KEYS = ["unknowns", "equations", "states", "parameters", "initial_equations"]
+COUNT_KEYS = ["unknowns", "equations", "states", "parameters", "initial_equations", "aliases",
+              "selected_states", "dummy_derivatives", "blocks", "solver_unknowns"]
 COUNT_SYNONYMS = {
     "unknowns": "unknowns", "variables": "unknowns",
     "equations": "equations",
@@ -92,6 +98,11 @@ COUNT_SYNONYMS = {
     "differentiated variables": "states", "differentiated_variables": "states",
     "parameters": "parameters",
     "initial equations": "initial_equations", "initial_equations": "initial_equations",
+    "aliases": "aliases",
+    "selected states": "selected_states", "selected_states": "selected_states",
+    "dummy derivatives": "dummy_derivatives", "dummy_derivatives": "dummy_derivatives",
+    "blocks": "blocks",
+    "solver unknowns": "solver_unknowns", "solver_unknowns": "solver_unknowns",
 }
 
 
@@ -163,7 +174,8 @@ class Case:
         self.diags = []
         self.flat = None            # list of lines, or None
         self.flat_span = None       # (first body line index, end index) in self.lines (0-based)
-        self.flat_header = None     # index of the `expect flat:` line
+        self.reduced = None         # `expect reduced:` block (lbrm flatten --reduced), or None
+        self.reduced_span = None
         self.counts = None          # dict
         self.counts_line = None
         self.exit = None
@@ -196,10 +208,9 @@ class Case:
             m = EXPECT_OTHER.match(line)
             if m:
                 key, body = m.group("key"), m.group("body")
-                if key == "flat":
-                    if self.flat is not None:
-                        self.errors.append(f"line {i + 1}: second `expect flat:` block")
-                    self.flat_header = i
+                if key in ("flat", "reduced"):
+                    if getattr(self, key) is not None:
+                        self.errors.append(f"line {i + 1}: second `expect {key}:` block")
                     j = i + 1
                     body_lines = []
                     while j < n:
@@ -211,8 +222,8 @@ class Case:
                             break
                         body_lines.append(content[1:] if content.startswith(" ") else content)
                         j += 1
-                    self.flat = [b.rstrip() for b in body_lines]
-                    self.flat_span = (i + 1, i + 1 + len(body_lines))
+                    setattr(self, key, [b.rstrip() for b in body_lines])
+                    setattr(self, key + "_span", (i + 1, i + 1 + len(body_lines)))
                     i = j
                     continue
                 if key == "counts":
@@ -377,11 +388,13 @@ def evaluate(case, lbrm, update):
         else:
             if case.flat is not None:
                 commands.append(("flatten", ["flatten", target] + case.args))
-            if case.counts is not None or case.flat is None:
+            if case.reduced is not None:
+                commands.append(("reduced", ["flatten", "--reduced", target] + case.args))
+            if case.counts is not None or (case.flat is None and case.reduced is None):
                 commands.append(("check", ["check", target] + case.args))
 
         ok = True
-        flat_actual = counts_actual = None
+        flat_actual = counts_actual = reduced_actual = None
         expected_exit = case.exit
         if expected_exit is None:
             expected_exit = 65 if any(e.severity == "error" for e in case.diags) else 0
@@ -426,6 +439,13 @@ def evaluate(case, lbrm, update):
                     report.append(f"{shown}: flat output differs (--- expected, +++ actual):")
                     report += ["  " + ln.rstrip("\n") for ln in difflib.unified_diff(
                         case.flat, flat_actual, "expected", "actual", lineterm="")]
+            elif kind == "reduced":
+                reduced_actual = normalize_output(out)
+                if rc == 0 and reduced_actual != case.reduced and not update:
+                    ok = False
+                    report.append(f"{shown}: reduced output differs (--- expected, +++ actual):")
+                    report += ["  " + ln.rstrip("\n") for ln in difflib.unified_diff(
+                        case.reduced, reduced_actual, "expected", "actual", lineterm="")]
             elif kind == "check":
                 counts_actual = parse_counts(out)
                 if case.counts is not None and rc == 0 and not update:
@@ -467,6 +487,10 @@ def evaluate(case, lbrm, update):
             if case.flat is not None and flat_actual is not None:
                 a, b = case.flat_span
                 block = [f"// {ln}" if ln else "//" for ln in flat_actual]
+                edits.append((a, b, block))
+            if case.reduced is not None and reduced_actual is not None:
+                a, b = case.reduced_span
+                block = [f"// {ln}" if ln else "//" for ln in reduced_actual]
                 edits.append((a, b, block))
             for a, b, repl in sorted(edits, key=lambda e: -e[0]):
                 lines[a:b] = repl
