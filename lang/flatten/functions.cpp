@@ -2,6 +2,9 @@
 // positional order), outputs, protected locals, defaults and the algorithm, with names bound to
 // local slots. Built once per function class on first call; a function calling itself finds its
 // own index already reserved, so recursion works (its depth is bounded by the evaluator).
+// `annotation(derivative(order = k, noDerivative = u, zeroDerivative = v) = g)` (12.7.1) is kept
+// in Function::derivatives, g being flattened like any called function, for symbolic
+// differentiation through calls (lang/symbolic/function_derivative.hpp).
 #include "lang/flatten/flattener.hpp"
 
 #include "lang/expr/builder.hpp"
@@ -9,9 +12,109 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 namespace lbrm::flatten {
 
 using sema::BuiltinType;
+
+namespace {
+
+const char* kDerivativeCode = "F016";
+
+/// The input named by `e` (a plain name) among fn's inputs, or "" after an error.
+std::string input_name(const ast::Expr* e, const flat::Function& fn, const char* attr,
+                       syntax::Diagnostics& diags, syntax::Span where) {
+    if (!e || e->kind != ast::ExprKind::Ref || e->ref.parts.size() != 1 || e->ref.global ||
+        !e->ref.parts[0].subscripts.empty()) {
+        diags.error(kDerivativeCode, e ? e->span : where,
+                    fmt::format("`{}` of a `derivative` annotation must name an input", attr));
+        return {};
+    }
+    const std::string& n = e->ref.parts[0].name.text;
+    for (std::int32_t slot : fn.inputs)
+        if (fn.locals[static_cast<std::size_t>(slot)].name == n) return n;
+    diags.error(kDerivativeCode, e->span,
+                fmt::format("`{}` in `{}` is not an input of function `{}`", n, attr, fn.name));
+    return {};
+}
+
+// annotation(derivative(order = k, noDerivative = u, zeroDerivative = v) = g, ...) -> the
+// function's `derivatives`, by increasing order. False after an error.
+bool read_derivative_annotations(Flattener& fl, ClassNode* fn, std::int32_t idx) {
+    auto& diags = fl.diags;
+    auto& model = fl.model;
+    const ast::ClassDef* def = fn->def;
+    if (!def || !def->annotation) return true;
+    bool ok = true;
+    std::vector<flat::DerivativeAnnotation> found;
+    for (const auto& arg : def->annotation->args) {
+        if (arg.kind != ast::ModArg::Kind::Modify || arg.path.size() != 1 ||
+            arg.path[0].text != "derivative")
+            continue;
+        syntax::Span where = arg.span;
+        const ast::Expr* target = arg.mod ? arg.mod->binding.get() : nullptr;
+        if (!target || target->kind != ast::ExprKind::Ref) {
+            diags.error(kDerivativeCode, target ? target->span : where,
+                        "a `derivative` annotation must name a function: `derivative = f_der`");
+            ok = false;
+            continue;
+        }
+        ClassNode* g = fl.tree.lookup_class(fn, target->ref, true);
+        if (!g) {
+            ok = false;
+            continue;
+        }
+        fl.tree.elaborate(g);
+        if (g->restriction != ast::Restriction::Function) {
+            diags.error(kDerivativeCode, target->span,
+                        fmt::format("derivative `{}` of function `{}` is not a function", g->name,
+                                    fn->name));
+            ok = false;
+            continue;
+        }
+        flat::DerivativeAnnotation a;
+        const flat::Function& self = model.functions[static_cast<std::size_t>(idx)];
+        for (const auto& m : arg.mod->args) {
+            if (m.kind != ast::ModArg::Kind::Modify || m.path.size() != 1) continue;
+            const std::string& attr = m.path[0].text;
+            const ast::Expr* value = m.mod ? m.mod->binding.get() : nullptr;
+            if (attr == "order") {
+                if (!value || value->kind != ast::ExprKind::Integer || value->integer < 1) {
+                    diags.error(kDerivativeCode, value ? value->span : m.span,
+                                "`order` of a `derivative` annotation must be an Integer >= 1");
+                    ok = false;
+                    continue;
+                }
+                a.order = static_cast<std::int32_t>(value->integer);
+            } else if (attr == "noDerivative" || attr == "zeroDerivative") {
+                std::string n = input_name(value, self, attr.c_str(), diags, m.span);
+                if (n.empty()) {
+                    ok = false;
+                    continue;
+                }
+                (attr == "noDerivative" ? a.no_derivative : a.zero_derivative).push_back(n);
+            } else {
+                diags.error(kDerivativeCode, m.span,
+                            fmt::format("unknown `derivative` annotation attribute `{}`", attr));
+                ok = false;
+            }
+        }
+        // may append to model.functions: `self` is not used past this point
+        a.function = fl.function_index(g, target->span);
+        if (a.function < 0) {
+            ok = false;
+            continue;
+        }
+        found.push_back(std::move(a));
+    }
+    std::stable_sort(found.begin(), found.end(),
+                     [](const auto& x, const auto& y) { return x.order < y.order; });
+    model.functions[static_cast<std::size_t>(idx)].derivatives = std::move(found);
+    return ok;
+}
+
+}  // namespace
 
 std::int32_t Flattener::function_index(ClassNode* fn, syntax::Span use) {
     auto it = function_of.find(fn);
@@ -176,6 +279,7 @@ std::int32_t Flattener::function_index(ClassNode* fn, syntax::Span use) {
     if (!ok) return -1;
     if (!expr::check_function(model.functions[static_cast<std::size_t>(idx)], type_ctx, diags))
         return -1;
+    if (!read_derivative_annotations(*this, fn, idx)) return -1;
     return idx;
 }
 
