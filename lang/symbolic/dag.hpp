@@ -29,6 +29,7 @@
 #include <span>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace lbrm::symbolic {
@@ -93,6 +94,13 @@ struct Node {
 class Dag {
 public:
     Dag();
+    // The interning table's hash functors point at their Dag, so copies and moves rebuild the
+    // table (O(size)); a moved-from Dag is empty but usable.
+    Dag(const Dag& other);
+    Dag(Dag&& other);
+    Dag& operator=(const Dag& other);
+    Dag& operator=(Dag&& other);
+    ~Dag() = default;
 
     // Leaves.
     NodeId constant(double v);
@@ -138,6 +146,9 @@ public:
 
 private:
     NodeId intern(const Node& n, std::span<const NodeId> children);
+    NodeId mul_powers(std::vector<std::pair<NodeId, double>> work);
+    std::size_t hash_of(NodeId id) const;
+    void reindex();
     struct KeyHash {
         const Dag* dag;
         std::size_t operator()(NodeId id) const;
@@ -149,6 +160,7 @@ private:
     std::vector<Node> nodes_;
     std::vector<NodeId> child_table_;
     std::vector<std::vector<std::int64_t>> shapes_;
+    std::vector<std::size_t> hashes_;  ///< per node, so rehashing the table is cheap
     std::unordered_map<NodeId, NodeId, KeyHash, KeyEqual> interned_;
     NodeId zero_ = 0, one_ = 0;
 };

@@ -1,0 +1,675 @@
+// Hash-consed node pool and the canonical-form constructors (rules in dag.hpp).
+//
+// Interning: a candidate node is appended tentatively (node + children at the end of the child
+// table) and looked up by id in a table whose hash and equality read the node contents; a hit
+// pops the candidate again. So interning is O(children) with no temporary key objects.
+#include "lang/symbolic/dag.hpp"
+
+#include "lang/symbolic/elementary.hpp"
+#include "lang/symbolic/rebuild.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <unordered_set>
+
+namespace lbrm::symbolic {
+
+namespace {
+
+std::size_t mix(std::size_t h, std::size_t v) {
+    return h ^ (v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2));
+}
+
+bool same_bits(double a, double b) {
+    return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+bool is_integer(double v) { return std::isfinite(v) && v == std::floor(v); }
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Pool
+
+Dag::Dag() : interned_(64, KeyHash{this}, KeyEqual{this}) {
+    zero_ = constant(0);
+    one_ = constant(1);
+}
+
+Dag::Dag(const Dag& other)
+    : nodes_(other.nodes_), child_table_(other.child_table_), shapes_(other.shapes_),
+      hashes_(other.hashes_), interned_(0, KeyHash{this}, KeyEqual{this}), zero_(other.zero_),
+      one_(other.one_) {
+    reindex();
+}
+
+Dag::Dag(Dag&& other)
+    : nodes_(std::move(other.nodes_)), child_table_(std::move(other.child_table_)),
+      shapes_(std::move(other.shapes_)), hashes_(std::move(other.hashes_)),
+      interned_(0, KeyHash{this}, KeyEqual{this}), zero_(other.zero_), one_(other.one_) {
+    reindex();
+    other = Dag();
+}
+
+Dag& Dag::operator=(const Dag& other) {
+    if (this == &other) return *this;
+    nodes_ = other.nodes_;
+    child_table_ = other.child_table_;
+    shapes_ = other.shapes_;
+    hashes_ = other.hashes_;
+    zero_ = other.zero_;
+    one_ = other.one_;
+    reindex();
+    return *this;
+}
+
+Dag& Dag::operator=(Dag&& other) {
+    if (this == &other) return *this;
+    nodes_ = std::move(other.nodes_);
+    child_table_ = std::move(other.child_table_);
+    shapes_ = std::move(other.shapes_);
+    hashes_ = std::move(other.hashes_);
+    zero_ = other.zero_;
+    one_ = other.one_;
+    reindex();
+    // Leave `other` a fresh, usable Dag (its table still indexes the nodes it lost).
+    other.nodes_.clear();
+    other.child_table_.clear();
+    other.shapes_.clear();
+    other.hashes_.clear();
+    other.interned_.clear();
+    other.zero_ = other.constant(0);
+    other.one_ = other.constant(1);
+    return *this;
+}
+
+void Dag::reindex() {
+    interned_.clear();
+    interned_.reserve(nodes_.size());
+    for (NodeId id = 0; id < nodes_.size(); ++id) interned_.emplace(id, id);
+}
+
+std::size_t Dag::hash_of(NodeId id) const {
+    const Node& n = nodes_[id];
+    std::size_t h = mix(static_cast<std::size_t>(n.kind), n.op);
+    h = mix(h, std::bit_cast<std::uint64_t>(n.value));
+    h = mix(h, static_cast<std::uint32_t>(n.symbol));
+    h = mix(h, static_cast<std::uint32_t>(n.function));
+    h = mix(h, static_cast<std::uint32_t>(n.output));
+    h = mix(h, static_cast<std::uint32_t>(n.element));
+    for (std::uint32_t i = 0; i < n.count; ++i) h = mix(h, child_table_[n.first + i]);
+    if (n.kind == Kind::Array)
+        for (std::int64_t d : shapes_[n.shape]) h = mix(h, static_cast<std::size_t>(d));
+    return h;
+}
+
+std::size_t Dag::KeyHash::operator()(NodeId id) const { return dag->hashes_[id]; }
+
+bool Dag::KeyEqual::operator()(NodeId a, NodeId b) const {
+    const Node& x = dag->nodes_[a];
+    const Node& y = dag->nodes_[b];
+    if (x.kind != y.kind || x.op != y.op || !same_bits(x.value, y.value) ||
+        x.symbol != y.symbol || x.function != y.function || x.output != y.output ||
+        x.element != y.element || x.count != y.count)
+        return false;
+    if (dag->hashes_[a] != dag->hashes_[b]) return false;
+    for (std::uint32_t i = 0; i < x.count; ++i)
+        if (dag->child_table_[x.first + i] != dag->child_table_[y.first + i]) return false;
+    if (x.kind == Kind::Array && dag->shapes_[x.shape] != dag->shapes_[y.shape]) return false;
+    return true;
+}
+
+NodeId Dag::intern(const Node& n, std::span<const NodeId> children) {
+    Node candidate = n;
+    candidate.first = static_cast<std::uint32_t>(child_table_.size());
+    candidate.count = static_cast<std::uint32_t>(children.size());
+    // `children` may be a span into child_table_ itself (a caller rebuilding from children()).
+    const bool aliases = !children.empty() && children.data() >= child_table_.data() &&
+                         children.data() < child_table_.data() + child_table_.size();
+    if (aliases) {
+        std::vector<NodeId> copy(children.begin(), children.end());
+        child_table_.insert(child_table_.end(), copy.begin(), copy.end());
+    } else {
+        child_table_.insert(child_table_.end(), children.begin(), children.end());
+    }
+    const auto id = static_cast<NodeId>(nodes_.size());
+    nodes_.push_back(candidate);
+    hashes_.push_back(hash_of(id));
+    auto [it, inserted] = interned_.emplace(id, id);
+    if (!inserted) {
+        nodes_.pop_back();
+        hashes_.pop_back();
+        child_table_.resize(candidate.first);
+        return it->second;
+    }
+    return id;
+}
+
+std::span<const NodeId> Dag::children(NodeId id) const {
+    const Node& n = nodes_[id];
+    return {child_table_.data() + n.first, n.count};
+}
+
+std::span<const std::int64_t> Dag::dims(NodeId array_node) const {
+    const Node& n = nodes_[array_node];
+    if (n.kind != Kind::Array) return {};
+    return shapes_[n.shape];
+}
+
+std::optional<double> Dag::constant_value(NodeId id) const {
+    if (nodes_[id].kind != Kind::Const) return std::nullopt;
+    return nodes_[id].value;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Leaves
+
+NodeId Dag::constant(double v) {
+    Node n;
+    n.kind = Kind::Const;
+    // One node per value: -0 is 0, every NaN is the same NaN.
+    n.value = v == 0 ? 0.0 : std::isnan(v) ? std::numeric_limits<double>::quiet_NaN() : v;
+    return intern(n, {});
+}
+
+NodeId Dag::symbol(std::int32_t s) {
+    Node n;
+    n.kind = Kind::Symbol;
+    n.symbol = s;
+    return intern(n, {});
+}
+
+NodeId Dag::time() {
+    Node n;
+    n.kind = Kind::Time;
+    return intern(n, {});
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sums
+
+// Adding to a big sum pairwise, add(sum, t), copies the sum's terms: O(n) per call, so building
+// an n-term sum by repeated add(a, b) is quadratic. Callers with many terms use add(span).
+NodeId Dag::add(NodeId a, NodeId b) {
+    const NodeId terms[2] = {a, b};
+    return add(std::span<const NodeId>(terms, 2));
+}
+
+NodeId Dag::add(std::span<const NodeId> terms_in) {
+    // Flatten nested sums first (children of a canonical Add are never Add), copying ids because
+    // creating nodes below can reallocate the child table.
+    std::vector<NodeId> flat;
+    flat.reserve(terms_in.size());
+    for (NodeId t : terms_in) {
+        if (nodes_[t].kind == Kind::Add) {
+            auto c = children(t);
+            flat.insert(flat.end(), c.begin(), c.end());
+        } else {
+            flat.push_back(t);
+        }
+    }
+
+    double constant_sum = 0;
+    std::vector<NodeId> constants;
+    struct Like {
+        NodeId base;
+        double coefficient;
+    };
+    std::vector<Like> likes;
+    std::unordered_map<NodeId, std::size_t> like_of_base;
+    likes.reserve(flat.size());
+    like_of_base.reserve(flat.size());
+    for (NodeId t : flat) {
+        const Node n = nodes_[t];
+        if (n.kind == Kind::Const) {
+            constant_sum += n.value;
+            constants.push_back(t);
+            continue;
+        }
+        // A term is coefficient * base; the coefficient is a Mul's leading finite constant.
+        double coefficient = 1;
+        NodeId base = t;
+        if (n.kind == Kind::Mul && n.count >= 2) {
+            const Node& lead = nodes_[child_table_[n.first]];
+            const Node& second = nodes_[child_table_[n.first + 1]];
+            if (lead.kind == Kind::Const && std::isfinite(lead.value) &&
+                second.kind != Kind::Const) {
+                coefficient = lead.value;
+                if (n.count == 2) {
+                    base = child_table_[n.first + 1];
+                } else {
+                    std::vector<NodeId> rest(child_table_.begin() + n.first + 1,
+                                             child_table_.begin() + n.first + n.count);
+                    Node m;
+                    m.kind = Kind::Mul;
+                    base = intern(m, rest);  // the rest of a canonical product is canonical
+                }
+            }
+        }
+        auto [it, inserted] = like_of_base.emplace(base, likes.size());
+        if (inserted) {
+            likes.push_back({base, coefficient});
+        } else {
+            const double merged = likes[it->second].coefficient + coefficient;
+            if (std::isfinite(merged)) {
+                likes[it->second].coefficient = merged;
+            } else {
+                it->second = likes.size();  // overflow: keep the terms apart, never raise
+                likes.push_back({base, coefficient});
+            }
+        }
+    }
+
+    std::vector<NodeId> result;
+    result.reserve(likes.size() + 1);
+    for (const Like& like : likes) {
+        if (like.coefficient == 0) continue;  // cancelled
+        if (like.coefficient == 1) {
+            result.push_back(like.base);
+            continue;
+        }
+        const Node& b = nodes_[like.base];
+        const bool plain_product =
+            b.kind == Kind::Mul && nodes_[child_table_[b.first]].kind != Kind::Const;
+        if (plain_product) {
+            std::vector<NodeId> factors;
+            factors.reserve(b.count + 1);
+            factors.push_back(constant(like.coefficient));
+            auto c = children(like.base);
+            factors.insert(factors.end(), c.begin(), c.end());
+            Node m;
+            m.kind = Kind::Mul;
+            result.push_back(intern(m, factors));
+        } else if (b.kind != Kind::Mul && b.kind != Kind::Const && b.kind != Kind::Add) {
+            const NodeId factors[2] = {constant(like.coefficient), like.base};
+            Node m;
+            m.kind = Kind::Mul;
+            result.push_back(intern(m, factors));
+        } else {
+            result.push_back(mul(constant(like.coefficient), like.base));
+        }
+    }
+    std::sort(result.begin(), result.end());
+    if (std::isfinite(constant_sum)) {
+        if (constant_sum != 0) result.insert(result.begin(), constant(constant_sum));
+    } else {
+        // Not folded (an infinity or NaN among the constants): keep them as written.
+        std::sort(constants.begin(), constants.end());
+        result.insert(result.begin(), constants.begin(), constants.end());
+    }
+    if (result.empty()) return zero_;
+    if (result.size() == 1) return result[0];
+    Node n;
+    n.kind = Kind::Add;
+    return intern(n, result);
+}
+
+NodeId Dag::sub(NodeId a, NodeId b) { return add(a, neg(b)); }
+
+NodeId Dag::neg(NodeId a) { return mul(constant(-1), a); }
+
+// ---------------------------------------------------------------------------------------------
+// Products
+
+NodeId Dag::mul(NodeId a, NodeId b) {
+    const NodeId factors[2] = {a, b};
+    return mul(std::span<const NodeId>(factors, 2));
+}
+
+NodeId Dag::mul(std::span<const NodeId> factors) {
+    std::vector<std::pair<NodeId, double>> work;
+    work.reserve(factors.size());
+    for (NodeId f : factors) work.emplace_back(f, 1.0);
+    return mul_powers(std::move(work));
+}
+
+// The product of work[i].first ^ work[i].second (integer exponents). A worklist, not recursion:
+// products nest through powers ((x*y)^2 is x^2*y^2) as deep as the input does.
+NodeId Dag::mul_powers(std::vector<std::pair<NodeId, double>> work) {
+    struct Power {
+        NodeId base;
+        double exponent;
+    };
+    std::vector<std::pair<double, double>> constants;  // value ^ exponent
+    std::vector<Power> powers;
+    std::unordered_map<NodeId, std::size_t> power_of_base;
+    for (;;) {
+        while (!work.empty()) {
+            auto [f, k] = work.back();
+            work.pop_back();
+            const Node n = nodes_[f];
+            if (n.kind == Kind::Const) {
+                constants.emplace_back(n.value, k);
+                continue;
+            }
+            if (n.kind == Kind::Mul) {
+                for (std::uint32_t i = 0; i < n.count; ++i)
+                    work.emplace_back(child_table_[n.first + i], k);
+                continue;
+            }
+            NodeId base = f;
+            double exponent = k;
+            if (n.kind == Kind::Pow && nodes_[child_table_[n.first + 1]].kind == Kind::Const) {
+                const double e = nodes_[child_table_[n.first + 1]].value * k;
+                const NodeId b = child_table_[n.first];
+                if (std::isfinite(e)) {
+                    // (b^e)^k = b^(e*k) for integer k; a product base distributes when e*k is an
+                    // integer (x^0.5 * x^0.5 ... merged later may also become integer).
+                    if (nodes_[b].kind == Kind::Mul && is_integer(e)) {
+                        work.emplace_back(b, e);
+                        continue;
+                    }
+                    if (nodes_[b].kind == Kind::Const) {
+                        constants.emplace_back(nodes_[b].value, e);
+                        continue;
+                    }
+                    base = b;
+                    exponent = e;
+                }
+            }
+            auto [it, inserted] = power_of_base.emplace(base, powers.size());
+            if (inserted)
+                powers.push_back({base, exponent});
+            else
+                powers[it->second].exponent += exponent;
+        }
+        // A product base whose merged exponent became an integer distributes: go round again.
+        bool again = false;
+        for (Power& p : powers) {
+            if (p.exponent != 0 && nodes_[p.base].kind == Kind::Mul && is_integer(p.exponent)) {
+                work.emplace_back(p.base, p.exponent);
+                p.exponent = 0;
+                again = true;
+            }
+        }
+        if (!again) break;
+    }
+
+    // Fold the constants, equal values first merged (0^-1 * 0^-1 is 0^-2); a value whose power
+    // is not finite (0^-1) stays a factor, unfolded; so does everything on overflow.
+    std::sort(constants.begin(), constants.end(), [](const auto& a, const auto& b) {
+        return std::bit_cast<std::uint64_t>(a.first) < std::bit_cast<std::uint64_t>(b.first);
+    });
+    double coefficient = 1;
+    std::vector<NodeId> kept_constants;      // Const factors (an infinity, a NaN)
+    std::vector<NodeId> unfolded_powers;     // Pow(constant, constant) factors
+    std::vector<double> folded_values;
+    for (std::size_t i = 0; i < constants.size();) {
+        const double v = constants[i].first;
+        double e = 0;
+        for (; i < constants.size() && same_bits(constants[i].first, v); ++i)
+            e += constants[i].second;
+        const double folded = e == 1 ? v : std::pow(v, e);
+        if (std::isfinite(folded)) {
+            coefficient *= folded;
+            folded_values.push_back(folded);
+        } else if (e == 1) {
+            kept_constants.push_back(constant(v));
+        } else if (e != 0) {
+            Node p;
+            p.kind = Kind::Pow;
+            const NodeId c[2] = {constant(v), constant(e)};
+            unfolded_powers.push_back(intern(p, c));
+        }
+    }
+    if (coefficient == 0) return zero_;
+    if (!std::isfinite(coefficient)) {  // overflow of finite values: keep them as written
+        for (double v : folded_values) kept_constants.push_back(constant(v));
+        coefficient = 1;
+    }
+
+    std::vector<NodeId> result;
+    result.reserve(powers.size() + unfolded_powers.size());
+    result.insert(result.end(), unfolded_powers.begin(), unfolded_powers.end());
+    for (const Power& p : powers) {
+        if (p.exponent == 0) continue;  // x / x
+        const NodeId f = p.exponent == 1 ? p.base : pow(p.base, constant(p.exponent));
+        const Node& fn_node = nodes_[f];
+        if (fn_node.kind == Kind::Const && std::isfinite(coefficient * fn_node.value))
+            coefficient *= fn_node.value;  // e.g. 1^y
+        else
+            result.push_back(f);
+    }
+    std::sort(result.begin(), result.end());
+    // Two bases may power to one factor ((z^w)^2 and z^(2w)): merge those by another round.
+    if (std::adjacent_find(result.begin(), result.end()) != result.end()) {
+        std::vector<std::pair<NodeId, double>> again;
+        for (NodeId f : result) again.emplace_back(f, 1.0);
+        for (NodeId c : kept_constants) again.emplace_back(c, 1.0);
+        again.emplace_back(constant(coefficient), 1.0);
+        return mul_powers(std::move(again));  // merges duplicates, so recurses at most once
+    }
+    if (coefficient == 0) return zero_;
+    // c * (a + b) distributes, so that sums cancel term by term: (a + b) - (a + b) = 0.
+    if (coefficient != 1 && kept_constants.empty() && result.size() == 1 &&
+        nodes_[result[0]].kind == Kind::Add) {
+        auto c = children(result[0]);
+        std::vector<NodeId> terms(c.begin(), c.end());
+        const NodeId k = constant(coefficient);
+        for (NodeId& t : terms) t = mul(k, t);  // a term is never a sum: no deeper recursion
+        return add(terms);
+    }
+    // Layout: the coefficient, then unfoldable constants, then the factors by id.
+    std::sort(kept_constants.begin(), kept_constants.end());
+    result.insert(result.begin(), kept_constants.begin(), kept_constants.end());
+    if (coefficient != 1) result.insert(result.begin(), constant(coefficient));
+    if (result.empty()) return one_;
+    if (result.size() == 1) return result[0];
+    Node n;
+    n.kind = Kind::Mul;
+    return intern(n, result);
+}
+
+NodeId Dag::div(NodeId a, NodeId b) {
+    if (auto c = constant_value(b); c && *c != 0 && std::isfinite(1 / *c))
+        return mul(constant(1 / *c), a);
+    return mul(a, pow(b, constant(-1)));
+}
+
+NodeId Dag::pow(NodeId base, NodeId exponent) {
+    // (x^a)^b -> x^(a*b) for integer b, as a loop over nested powers.
+    for (;;) {
+        const auto e = constant_value(exponent);
+        if (!e) break;
+        if (*e == 0) return one_;
+        if (*e == 1) return base;
+        const Node& b = nodes_[base];
+        if (b.kind == Kind::Const) {
+            const double v = std::pow(b.value, *e);
+            if (std::isfinite(v)) return constant(v);
+            break;
+        }
+        if (!is_integer(*e)) break;
+        if (b.kind == Kind::Mul) return mul_powers({{base, *e}});
+        if (b.kind != Kind::Pow) break;
+        const NodeId inner_base = child_table_[b.first];
+        const NodeId inner_exponent = child_table_[b.first + 1];
+        exponent = mul(inner_exponent, exponent);
+        base = inner_base;
+    }
+    if (auto b = constant_value(base); b && *b == 1) return one_;
+    Node n;
+    n.kind = Kind::Pow;
+    const NodeId c[2] = {base, exponent};
+    return intern(n, c);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Functions and conditions
+
+NodeId Dag::fn(Fn f, std::span<const NodeId> args) {
+    std::vector<double> values;
+    values.reserve(args.size());
+    for (NodeId a : args) {
+        if (auto v = constant_value(a)) values.push_back(*v);
+    }
+    // smooth(k, e) is e whatever k: fold on a constant e alone.
+    if (f == Fn::Smooth && args.size() == 2 && is_constant(args[1])) return args[1];
+    if (values.size() == args.size() && static_cast<int>(args.size()) == arity(f)) {
+        const double v = elementary_value(f, values);
+        if (std::isfinite(v)) return constant(v);
+    }
+    Node n;
+    n.kind = Kind::Fn;
+    n.op = static_cast<std::uint8_t>(f);
+    return intern(n, args);
+}
+
+NodeId Dag::fn(Fn f, NodeId a, NodeId b) {
+    const NodeId args[2] = {a, b};
+    return fn(f, std::span<const NodeId>(args, 2));
+}
+
+NodeId Dag::if_then_else(NodeId condition, NodeId then_value, NodeId else_value) {
+    if (auto c = constant_value(condition)) return *c != 0 ? then_value : else_value;
+    if (then_value == else_value) return then_value;
+    Node n;
+    n.kind = Kind::If;
+    const NodeId c[3] = {condition, then_value, else_value};
+    return intern(n, c);
+}
+
+NodeId Dag::compare(Cmp c, NodeId a, NodeId b) {
+    const auto x = constant_value(a);
+    const auto y = constant_value(b);
+    if (x && y) return constant(compare_value(c, *x, *y));
+    Node n;
+    n.kind = Kind::Compare;
+    n.op = static_cast<std::uint8_t>(c);
+    const NodeId ch[2] = {a, b};
+    return intern(n, ch);
+}
+
+namespace {
+
+// And/Or operands: flattened, constants absorbed (the neutral one dropped, the absorbing one
+// decides), duplicates dropped, ordered by id. Returns the result when no node is needed
+// (kNoNode otherwise, with the operands in `kept`).
+NodeId junction_operands(const Dag& dag, Kind kind, bool absorbing,
+                         std::span<const NodeId> operands, std::vector<NodeId>& kept) {
+    for (NodeId o : operands) {
+        if (dag.node(o).kind == kind) {
+            auto c = dag.children(o);
+            kept.insert(kept.end(), c.begin(), c.end());
+        } else if (auto v = dag.constant_value(o)) {
+            if ((*v != 0) == absorbing) return absorbing ? dag.one() : dag.zero();
+        } else {
+            kept.push_back(o);
+        }
+    }
+    std::sort(kept.begin(), kept.end());
+    kept.erase(std::unique(kept.begin(), kept.end()), kept.end());
+    if (kept.empty()) return absorbing ? dag.zero() : dag.one();
+    if (kept.size() == 1) return kept[0];
+    return kNoNode;
+}
+
+}  // namespace
+
+NodeId Dag::logical_and(std::span<const NodeId> operands) {
+    std::vector<NodeId> kept;
+    if (NodeId r = junction_operands(*this, Kind::And, false, operands, kept); r != kNoNode)
+        return r;
+    Node n;
+    n.kind = Kind::And;
+    return intern(n, kept);
+}
+
+NodeId Dag::logical_or(std::span<const NodeId> operands) {
+    std::vector<NodeId> kept;
+    if (NodeId r = junction_operands(*this, Kind::Or, true, operands, kept); r != kNoNode)
+        return r;
+    Node n;
+    n.kind = Kind::Or;
+    return intern(n, kept);
+}
+
+NodeId Dag::logical_not(NodeId a) {
+    if (auto v = constant_value(a)) return *v != 0 ? zero_ : one_;
+    if (nodes_[a].kind == Kind::Not) return child_table_[nodes_[a].first];
+    Node n;
+    n.kind = Kind::Not;
+    return intern(n, std::span<const NodeId>(&a, 1));
+}
+
+NodeId Dag::event(EventOp e, std::span<const NodeId> args) {
+    // A constant does not change: pre(c) = c, edge(c) and change(c) are false.
+    if (args.size() == 1 && is_constant(args[0])) {
+        if (e == EventOp::Pre) return args[0];
+        if (e == EventOp::Edge || e == EventOp::Change) return zero_;
+    }
+    Node n;
+    n.kind = Kind::Event;
+    n.op = static_cast<std::uint8_t>(e);
+    return intern(n, args);
+}
+
+// ---------------------------------------------------------------------------------------------
+// User functions
+
+NodeId Dag::call(std::int32_t function, std::int32_t output, std::int32_t element,
+                 std::span<const NodeId> args) {
+    Node n;
+    n.kind = Kind::Call;
+    n.function = function;
+    n.output = output;
+    n.element = element;
+    return intern(n, args);
+}
+
+NodeId Dag::array(std::span<const std::int64_t> dims_in, std::span<const NodeId> elements) {
+    Node n;
+    n.kind = Kind::Array;
+    n.shape = static_cast<std::int32_t>(shapes_.size());
+    shapes_.emplace_back(dims_in.begin(), dims_in.end());
+    const NodeId id = intern(n, elements);
+    if (nodes_[id].shape != n.shape) shapes_.pop_back();  // an existing array: drop our copy
+    return id;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Traversals (explicit stacks: expressions nest as deep as the model's equations)
+
+void collect_symbols(const Dag& dag, NodeId root, std::vector<std::int32_t>& out) {
+    std::unordered_set<NodeId> seen;
+    std::unordered_set<std::int32_t> found;
+    std::vector<NodeId> stack{root};
+    while (!stack.empty()) {
+        const NodeId id = stack.back();
+        stack.pop_back();
+        if (!seen.insert(id).second) continue;
+        const Node& n = dag.node(id);
+        if (n.kind == Kind::Symbol) {
+            if (found.insert(n.symbol).second) out.push_back(n.symbol);
+            continue;
+        }
+        if (n.kind == Kind::Event && static_cast<EventOp>(n.op) == EventOp::Pre) continue;
+        auto c = dag.children(id);
+        for (auto it = c.rbegin(); it != c.rend(); ++it)  // first child on top: first-seen order
+            if (!seen.count(*it)) stack.push_back(*it);
+    }
+}
+
+NodeId substitute(Dag& dag, NodeId root, const std::function<NodeId(std::int32_t)>& replace) {
+    // pre(x) with x replaced by e becomes e with every symbol s in it as pre(s).
+    auto pre_of = [&dag](NodeId e) {
+        return map_leaves(dag, e, [&dag](NodeId leaf) -> NodeId {
+            const Node n = dag.node(leaf);
+            if (n.kind == Kind::Symbol) return dag.event(EventOp::Pre, std::span(&leaf, 1));
+            return kNoNode;  // time, and pre(s) already
+        });
+    };
+    return map_leaves(dag, root, [&](NodeId leaf) -> NodeId {
+        const Node n = dag.node(leaf);
+        if (n.kind == Kind::Symbol) return replace(n.symbol);
+        if (n.kind == Kind::Event && static_cast<EventOp>(n.op) == EventOp::Pre) {
+            const NodeId r = replace(dag.node(dag.children(leaf)[0]).symbol);
+            return r == kNoNode ? kNoNode : pre_of(r);
+        }
+        return kNoNode;
+    });
+}
+
+}  // namespace lbrm::symbolic
