@@ -16,7 +16,9 @@ struct Block {
 };
 
 /// Blocks of g under perfect matching m, in solving order. Row r depends on row r' when r uses
-/// the variable matched to r'. Deterministic: ties are broken by row number.
+/// the variable matched to r'. Deterministic: ties are broken by row number; a block's rows are
+/// ascending. Every row must be matched (else std::invalid_argument); unmatched columns are
+/// allowed and count as known inputs (e.g. states).
 std::vector<Block> blt(const Bipartite& g, const Matching& m);
 
 }  // namespace lbrm::graph

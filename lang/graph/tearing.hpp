@@ -3,7 +3,8 @@
 // after the other by explicit assignments. Heuristic after Cellier and Kofman (Continuous System
 // Simulation, ch. 7): repeatedly make causal the equations with one unknown left, and when none is
 // left, tear the variable occurring in most remaining equations (ties: the one whose removal
-// makes most equations causal, then the lowest column), preferring variables the caller marks.
+// makes most equations causal, then the lowest column), preferring variables the caller marks
+// (preference is compared first, the occurrence count only among equally preferred columns).
 #pragma once
 
 #include "lang/graph/bipartite.hpp"
@@ -17,7 +18,8 @@ namespace lbrm::graph {
 struct TearingInput {
     const Bipartite* incidence = nullptr;  ///< all rows/columns of the system
     /// solvable->row(r) lists the columns row r can be solved for explicitly (linear with a
-    /// coefficient that cannot be zero); only these may be assigned by r.
+    /// coefficient that cannot be zero); only these may be assigned by r. nullptr = every
+    /// incidence pair is solvable.
     const Bipartite* solvable = nullptr;
     /// Optional, by column: higher is a better tearing variable (e.g. states' derivatives that the
     /// integrator provides anyway); empty = all equal.
