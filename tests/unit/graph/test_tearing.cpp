@@ -3,9 +3,11 @@
 
 #include "support.hpp"
 
+#include <chrono>
 #include <numeric>
 #include <set>
 #include <stdexcept>
+#include <string>
 
 using namespace lbrm::graph;
 using lbrm::graph::test::Rows;
@@ -249,6 +251,11 @@ TEST_CASE("random blocks: valid tearings, and how far from the optimum") {
         check_tearing(all, in, t);
         const Set torn(t.tearing_columns.begin(), t.tearing_columns.end());
         REQUIRE(feasible(all, in, torn));
+        for (std::int32_t c : torn) {  // minimal by inclusion: no tearing column is redundant
+            Set fewer = torn;
+            fewer.erase(c);
+            CHECK(!feasible(all, in, fewer));
+        }
         const std::size_t best = minimum_tearing(all, in);
         REQUIRE(t.tearing_columns.size() >= best);
         heuristic += t.tearing_columns.size();
@@ -265,5 +272,30 @@ TEST_CASE("random blocks: valid tearings, and how far from the optimum") {
     }
     MESSAGE("random blocks of 2..9 equations: " << heuristic << " tearing variables, optimum "
             << optimum << " (" << blocks << " blocks)");
-    CHECK(heuristic <= optimum * 2);  // a loose sanity bound on the heuristic's quality
+    // Measured 544 against 530: a guard against the heuristic getting worse, not a proof.
+    CHECK(heuristic * 100 <= optimum * 105);
+}
+
+TEST_CASE("scale: blocks of 2000 equations") {
+    const std::int32_t n = 2000;
+    std::mt19937 rng(41);
+    Rows random = test::random_rows(rng, n, n, 2);
+    for (std::int32_t r = 0; r < n; ++r) {
+        random[static_cast<std::size_t>(r)].push_back(r);
+        random[static_cast<std::size_t>(r)].push_back((r + 1) % n);  // one loop through all
+    }
+    for (const auto& [name, rows] : {std::pair<std::string, Rows>{"ring", ring_rows(n)},
+                                     std::pair<std::string, Rows>{"random", random}}) {
+        const Bipartite g = Bipartite::from_rows(n, rows);
+        TearingInput in;
+        in.incidence = &g;
+        const auto t0 = std::chrono::steady_clock::now();
+        const Tearing t = tear(whole(n), in);
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        check_tearing(whole(n), in, t);
+        if (name == "ring") CHECK(t.tearing_columns.size() == 1);
+        MESSAGE(name << " block of " << n << " equations (" << g.edges() << " incidences): "
+                << t.tearing_columns.size() << " tearing variables in " << seconds << " s");
+    }
 }
