@@ -1,14 +1,31 @@
-// Dummy derivatives (Mattsson and Soederlind 1993): after Pantelides, choose which derivatives
-// become ordinary algebraic unknowns ("dummy derivatives") so that the differentiated system is
-// square and of index 1; the remaining differentiated variables are the states.
+// Dummy derivatives (Mattsson and Soederlind 1993, "Index reduction in differential-algebraic
+// equations using dummy derivatives", SIAM J. Sci. Comput. 14(3)): after Pantelides, choose which
+// derivatives become ordinary algebraic unknowns ("dummy derivatives") so that the differentiated
+// system is square and of index 1; the remaining differentiated variables are the states.
 //
-// Level by level, from the most differentiated equations down: at each level the equations
-// g (rows differentiated to that level) need |g| columns among the highest derivatives H they
-// contain, with a non-singular Jacobian dg/dH restricted to them; those become dummies, and the
-// next level's candidates are their antiderivatives. Columns are tried in stateSelect order
-// (never first, then avoid, default, prefer, always last, ties by column), each kept only if the
-// chosen set stays of full rank: numerically at the start point when Jacobian values are given
-// (so a selection that is singular at the start is avoided), else structurally.
+// Level by level, as in the paper: level 1 has the equations g that were differentiated, each at
+// its highest derivative, and the candidates H: the highest derivative columns they contain
+// (columns that are derivatives and have no derivative). |g| candidates with a non-singular
+// Jacobian dg/dH restricted to them become dummies. The next level has the antiderivatives of g
+// that are still derivatives of equations, and as candidates the antiderivatives of the chosen
+// dummies that are still derivatives; and so on until no equation is left. Each level is split
+// into independent blocks (equations linked by shared candidates).
+//
+// Columns are tried in stateSelect order of their base variable (never first, then avoid,
+// default, prefer, always last); among equal priority, higher derivatives first (der(der(x))
+// before der(v): a dummy der(der(x)) leaves der(x) a candidate at the next level, so the states
+// stay among the model's variables), then by column. Each is kept only if the chosen set stays of
+// full rank: numerically at the start point when Jacobian values are given (so a selection that
+// is singular at the start is avoided), else structurally (a matching). The numeric test is
+// Gram-Schmidt with reorthogonalisation on dense columns; blocks of more than
+// kNumericBlockLimit equations are tested structurally (dense work would be quadratic).
+//
+// Start-dependent sets. A block is reported as start-dependent when it offered more candidates
+// than dummies (a choice was made) and either the numeric choice differs from the structural
+// choice by priority (the start values decided), or jacobian_constant is given and an entry of
+// the chosen dummies' Jacobian is not constant (the choice can become singular along the
+// solution, where a dynamic state selection would switch). Without jacobian_constant only the
+// first criterion can be seen: values alone cannot tell 2*x at x = 1 from the constant 2.
 #pragma once
 
 #include "lang/graph/bipartite.hpp"
@@ -31,11 +48,16 @@ struct DummyDerivativeInput {
     std::vector<StatePriority> priority;
     /// d row / d column at the start point; NaN or unset = not known (structural choice).
     std::function<double(std::int32_t row, std::int32_t column)> jacobian_value;
+    /// Whether d row / d column is constant (does not depend on unknowns); unset = not known.
+    std::function<bool(std::int32_t row, std::int32_t column)> jacobian_constant;
 };
 
+/// Blocks with more equations get the structural rank test even when values are given.
+inline constexpr std::int32_t kNumericBlockLimit = 400;
+
 struct StateChoice {
-    /// Columns that become dummy derivatives (algebraic unknowns), and the columns whose
-    /// derivative is a dummy (so they are not states either).
+    /// Columns that become dummy derivatives (algebraic unknowns). Sorted. A dummy's derivative
+    /// column, if any, is a dummy too; a column whose derivative is a dummy is no state.
     std::vector<std::int32_t> dummy_columns;
     /// Columns that are states: a derivative column exists and is not a dummy. Sorted.
     std::vector<std::int32_t> state_columns;
@@ -47,7 +69,8 @@ struct StateChoice {
         std::int32_t dummies = 0;
     };
     std::vector<StartDependentSet> start_dependent;
-    /// stateSelect = always columns that had to become dummies, and never columns left states.
+    /// Base variables with stateSelect = always that are not states (their derivative became a
+    /// dummy), and state columns whose base variable has stateSelect = never. Sorted.
     std::vector<std::int32_t> always_violated, never_violated;
     bool ok = true;
     std::string failure;  ///< no full-rank selection exists at some level (singular at start)

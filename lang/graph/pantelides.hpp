@@ -6,6 +6,9 @@
 // "state candidate" and is not matched (its derivative is). Rows are equations and their
 // derivatives. The iteration guard bounds the differentiation count per equation and the total,
 // so a structurally singular model ends with a failure naming the equations, never a loop.
+// Before any differentiation, the rows must be matchable when a variable and its derivatives
+// count as one column (Pantelides' condition for termination); if not, the over-determined rows
+// (Dulmage-Mendelsohn) fail at once and the system is left unchanged.
 #pragma once
 
 #include "lang/graph/bipartite.hpp"
@@ -37,7 +40,8 @@ public:
 };
 
 struct PantelidesLimits {
-    std::int32_t max_differentiations_per_row = 10;  ///< a DAE of index > 10 is refused
+    /// More differentiations of one equation are refused (the pendulum, index 3, needs 2).
+    std::int32_t max_differentiations_per_row = 10;
     std::int64_t max_total_differentiations = 1'000'000;
 };
 
@@ -46,11 +50,15 @@ struct PantelidesResult {
     std::string failure;  ///< why it stopped, when !ok (limit reached, row not differentiable)
     /// The rows involved when !ok: the structurally singular set found by the last search.
     std::vector<std::int32_t> failed_rows;
-    /// Matching of every row to a highest-derivative column (perfect over rows when ok).
+    /// Matching of every row without a derivative row to a highest-derivative column (a column
+    /// without derivative column); sized rows() x columns() at the end. Rows that were
+    /// differentiated and columns that got a derivative are unmatched (-1): they are reached
+    /// through row_derivative / derivative_column. When ok, size == number of undifferentiated
+    /// rows, so perfect() holds only for a system that needed no differentiation.
     Matching matching;
     std::vector<std::int32_t> row_derivative;  ///< row -> its derivative row, or -1
     std::vector<std::int32_t> row_origin;      ///< row -> the row it is the derivative of, or -1
-    std::int32_t differentiations = 0;
+    std::int32_t differentiations = 0;  ///< rows created by differentiation
 };
 
 /// Runs Pantelides on `system` for rows 0..system.rows()-1 as they are on entry. Rows of an
