@@ -10,6 +10,7 @@
 // every Real local v gets a companion `$der.v`, and each assignment v := e becomes
 // `$der.v := d(e); v := e`, through if/for/while, array expressions and nested calls (which are
 // derived in turn). Impure functions cannot be derived (external functions are rejected by flattening).
+// Recursive functions (a cycle of calls back to a function being derived) are a failure.
 #pragma once
 
 #include "lang/flatten/flat_model.hpp"
@@ -17,7 +18,9 @@
 
 #include <cstdint>
 #include <map>
+#include <set>
 #include <string>
+#include <vector>
 
 namespace lbrm::symbolic {
 
@@ -33,10 +36,28 @@ public:
     /// depends on a Real" is not differentiable as written).
     const FunctionDerivative* derive(std::int32_t f, std::string& why);
 
+    /// Is the derivative `derive(f)` returns only valid when f's input k has a zero derivative
+    /// (a `zeroDerivative = k` of its annotation)? A caller whose argument k varies must not use
+    /// it; derive_algorithm(f) is the fallback.
+    bool needs_zero_derivative(std::int32_t f, std::size_t k) const;
+
+    /// The derivative of f's algorithm (f.$der), ignoring any annotation, or nullptr with why.
+    const FunctionDerivative* derive_algorithm(std::int32_t f, std::string& why);
+
 private:
+    /// The derivative to call for a call of f whose arguments with a non-zero derivative are
+    /// marked in `nonzero`: the annotation unless it needs a zero derivative there.
+    const FunctionDerivative* for_call(std::int32_t f, const std::vector<bool>& nonzero,
+                                       std::string& why);
+    const FunctionDerivative* from_annotation(std::int32_t f, std::string& why);
+
     flat::FlatModel& model_;
     std::map<std::int32_t, FunctionDerivative> derived_;
     std::map<std::int32_t, std::string> failed_;
+    std::map<std::int32_t, FunctionDerivative> algorithm_derived_;
+    std::map<std::int32_t, std::string> algorithm_failed_;
+    std::map<std::int32_t, std::vector<bool>> zero_derivative_;  ///< f -> input -> required zero
+    std::set<std::int32_t> in_progress_;  ///< algorithms being derived (recursion guard)
 };
 
 }  // namespace lbrm::symbolic

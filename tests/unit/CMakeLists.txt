@@ -19,3 +19,8 @@ foreach(module ${modules})
         LBRM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
     doctest_discover_tests(unit_${module} TEST_PREFIX "unit.${module}.")
 endforeach()
+
+# unit_symbolic flattens small models to get the flat functions it differentiates
+if(TARGET unit_symbolic)
+    target_link_libraries(unit_symbolic PRIVATE lbrm_flatten)
+endif()
