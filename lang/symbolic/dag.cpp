@@ -28,67 +28,40 @@ bool same_bits(double a, double b) {
 
 bool is_integer(double v) { return std::isfinite(v) && v == std::floor(v); }
 
+// Where a base sits among the terms (or factors) gathered so far: a linear scan while there are
+// few, as in most sums and products, a hash map beyond; so both small and huge calls are fast.
+class BaseIndex {
+public:
+    /// The slot of `base`, and whether it was just added with value `next`.
+    std::pair<std::size_t*, bool> find_or_add(NodeId base, std::size_t next) {
+        if (many_.empty()) {
+            for (auto& [b, i] : few_)
+                if (b == base) return {&i, false};
+            if (few_.size() < kFew) {
+                few_.emplace_back(base, next);
+                return {&few_.back().second, true};
+            }
+            many_.reserve(2 * kFew);
+            for (auto [b, i] : few_) many_.emplace(b, i);
+        }
+        auto [it, inserted] = many_.emplace(base, next);
+        return {&it->second, inserted};
+    }
+
+private:
+    static constexpr std::size_t kFew = 16;
+    std::vector<std::pair<NodeId, std::size_t>> few_;
+    std::unordered_map<NodeId, std::size_t> many_;
+};
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
 // Pool
 
-Dag::Dag() : interned_(64, KeyHash{this}, KeyEqual{this}) {
+Dag::Dag() : table_(1024, kNoNode) {
     zero_ = constant(0);
     one_ = constant(1);
-}
-
-Dag::Dag(const Dag& other)
-    : nodes_(other.nodes_), child_table_(other.child_table_), shapes_(other.shapes_),
-      hashes_(other.hashes_), interned_(0, KeyHash{this}, KeyEqual{this}), zero_(other.zero_),
-      one_(other.one_) {
-    reindex();
-}
-
-Dag::Dag(Dag&& other)
-    : nodes_(std::move(other.nodes_)), child_table_(std::move(other.child_table_)),
-      shapes_(std::move(other.shapes_)), hashes_(std::move(other.hashes_)),
-      interned_(0, KeyHash{this}, KeyEqual{this}), zero_(other.zero_), one_(other.one_) {
-    reindex();
-    other = Dag();
-}
-
-Dag& Dag::operator=(const Dag& other) {
-    if (this == &other) return *this;
-    nodes_ = other.nodes_;
-    child_table_ = other.child_table_;
-    shapes_ = other.shapes_;
-    hashes_ = other.hashes_;
-    zero_ = other.zero_;
-    one_ = other.one_;
-    reindex();
-    return *this;
-}
-
-Dag& Dag::operator=(Dag&& other) {
-    if (this == &other) return *this;
-    nodes_ = std::move(other.nodes_);
-    child_table_ = std::move(other.child_table_);
-    shapes_ = std::move(other.shapes_);
-    hashes_ = std::move(other.hashes_);
-    zero_ = other.zero_;
-    one_ = other.one_;
-    reindex();
-    // Leave `other` a fresh, usable Dag (its table still indexes the nodes it lost).
-    other.nodes_.clear();
-    other.child_table_.clear();
-    other.shapes_.clear();
-    other.hashes_.clear();
-    other.interned_.clear();
-    other.zero_ = other.constant(0);
-    other.one_ = other.constant(1);
-    return *this;
-}
-
-void Dag::reindex() {
-    interned_.clear();
-    interned_.reserve(nodes_.size());
-    for (NodeId id = 0; id < nodes_.size(); ++id) interned_.emplace(id, id);
 }
 
 std::size_t Dag::hash_of(NodeId id) const {
@@ -102,23 +75,35 @@ std::size_t Dag::hash_of(NodeId id) const {
     for (std::uint32_t i = 0; i < n.count; ++i) h = mix(h, child_table_[n.first + i]);
     if (n.kind == Kind::Array)
         for (std::int64_t d : shapes_[n.shape]) h = mix(h, static_cast<std::size_t>(d));
-    return h;
+    // Final avalanche (splitmix64): the table takes the low bits.
+    h ^= h >> 30;
+    h *= 0xbf58476d1ce4e5b9ULL;
+    h ^= h >> 27;
+    h *= 0x94d049bb133111ebULL;
+    return h ^ (h >> 31);
 }
 
-std::size_t Dag::KeyHash::operator()(NodeId id) const { return dag->hashes_[id]; }
-
-bool Dag::KeyEqual::operator()(NodeId a, NodeId b) const {
-    const Node& x = dag->nodes_[a];
-    const Node& y = dag->nodes_[b];
+bool Dag::same_node(NodeId a, NodeId b) const {
+    if (hashes_[a] != hashes_[b]) return false;
+    const Node& x = nodes_[a];
+    const Node& y = nodes_[b];
     if (x.kind != y.kind || x.op != y.op || !same_bits(x.value, y.value) ||
         x.symbol != y.symbol || x.function != y.function || x.output != y.output ||
         x.element != y.element || x.count != y.count)
         return false;
-    if (dag->hashes_[a] != dag->hashes_[b]) return false;
     for (std::uint32_t i = 0; i < x.count; ++i)
-        if (dag->child_table_[x.first + i] != dag->child_table_[y.first + i]) return false;
-    if (x.kind == Kind::Array && dag->shapes_[x.shape] != dag->shapes_[y.shape]) return false;
+        if (child_table_[x.first + i] != child_table_[y.first + i]) return false;
+    if (x.kind == Kind::Array && shapes_[x.shape] != shapes_[y.shape]) return false;
     return true;
+}
+
+// The slot holding a node equal to `candidate`, or the empty slot where it belongs.
+NodeId* Dag::find_slot(NodeId candidate) {
+    const std::size_t mask = table_.size() - 1;
+    for (std::size_t i = hashes_[candidate] & mask;; i = (i + 1) & mask) {
+        NodeId& slot = table_[i];
+        if (slot == kNoNode || same_node(slot, candidate)) return &slot;
+    }
 }
 
 NodeId Dag::intern(const Node& n, std::span<const NodeId> children) {
@@ -137,12 +122,17 @@ NodeId Dag::intern(const Node& n, std::span<const NodeId> children) {
     const auto id = static_cast<NodeId>(nodes_.size());
     nodes_.push_back(candidate);
     hashes_.push_back(hash_of(id));
-    auto [it, inserted] = interned_.emplace(id, id);
-    if (!inserted) {
+    NodeId* slot = find_slot(id);
+    if (*slot != kNoNode) {  // exists: drop the candidate
         nodes_.pop_back();
         hashes_.pop_back();
         child_table_.resize(candidate.first);
-        return it->second;
+        return *slot;
+    }
+    *slot = id;
+    if (2 * nodes_.size() > table_.size()) {  // keep at most half full: short probe runs
+        table_.assign(2 * table_.size(), kNoNode);
+        for (NodeId k = 0; k < nodes_.size(); ++k) *find_slot(k) = k;
     }
     return id;
 }
@@ -218,9 +208,8 @@ NodeId Dag::add(std::span<const NodeId> terms_in) {
         double coefficient;
     };
     std::vector<Like> likes;
-    std::unordered_map<NodeId, std::size_t> like_of_base;
+    BaseIndex like_of_base;
     likes.reserve(flat.size());
-    like_of_base.reserve(flat.size());
     for (NodeId t : flat) {
         const Node n = nodes_[t];
         if (n.kind == Kind::Const) {
@@ -248,15 +237,15 @@ NodeId Dag::add(std::span<const NodeId> terms_in) {
                 }
             }
         }
-        auto [it, inserted] = like_of_base.emplace(base, likes.size());
+        auto [slot, inserted] = like_of_base.find_or_add(base, likes.size());
         if (inserted) {
             likes.push_back({base, coefficient});
         } else {
-            const double merged = likes[it->second].coefficient + coefficient;
+            const double merged = likes[*slot].coefficient + coefficient;
             if (std::isfinite(merged)) {
-                likes[it->second].coefficient = merged;
+                likes[*slot].coefficient = merged;
             } else {
-                it->second = likes.size();  // overflow: keep the terms apart, never raise
+                *slot = likes.size();  // overflow: keep the terms apart, never raise
                 likes.push_back({base, coefficient});
             }
         }
@@ -334,7 +323,7 @@ NodeId Dag::mul_powers(std::vector<std::pair<NodeId, double>> work) {
     };
     std::vector<std::pair<double, double>> constants;  // value ^ exponent
     std::vector<Power> powers;
-    std::unordered_map<NodeId, std::size_t> power_of_base;
+    BaseIndex power_of_base;
     for (;;) {
         while (!work.empty()) {
             auto [f, k] = work.back();
@@ -369,11 +358,11 @@ NodeId Dag::mul_powers(std::vector<std::pair<NodeId, double>> work) {
                     exponent = e;
                 }
             }
-            auto [it, inserted] = power_of_base.emplace(base, powers.size());
+            auto [slot, inserted] = power_of_base.find_or_add(base, powers.size());
             if (inserted)
                 powers.push_back({base, exponent});
             else
-                powers[it->second].exponent += exponent;
+                powers[*slot].exponent += exponent;
         }
         // A product base whose merged exponent became an integer distributes: go round again.
         bool again = false;

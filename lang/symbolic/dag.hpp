@@ -94,13 +94,6 @@ struct Node {
 class Dag {
 public:
     Dag();
-    // The interning table's hash functors point at their Dag, so copies and moves rebuild the
-    // table (O(size)); a moved-from Dag is empty but usable.
-    Dag(const Dag& other);
-    Dag(Dag&& other);
-    Dag& operator=(const Dag& other);
-    Dag& operator=(Dag&& other);
-    ~Dag() = default;
 
     // Leaves.
     NodeId constant(double v);
@@ -148,20 +141,15 @@ private:
     NodeId intern(const Node& n, std::span<const NodeId> children);
     NodeId mul_powers(std::vector<std::pair<NodeId, double>> work);
     std::size_t hash_of(NodeId id) const;
-    void reindex();
-    struct KeyHash {
-        const Dag* dag;
-        std::size_t operator()(NodeId id) const;
-    };
-    struct KeyEqual {
-        const Dag* dag;
-        bool operator()(NodeId a, NodeId b) const;
-    };
+    bool same_node(NodeId a, NodeId b) const;
+    NodeId* find_slot(NodeId candidate);
     std::vector<Node> nodes_;
     std::vector<NodeId> child_table_;
     std::vector<std::vector<std::int64_t>> shapes_;
     std::vector<std::size_t> hashes_;  ///< per node, so rehashing the table is cheap
-    std::unordered_map<NodeId, NodeId, KeyHash, KeyEqual> interned_;
+    /// Open-addressing set of node ids, linear probing, at most half full: interning costs one
+    /// or two probes, with no allocation per node.
+    std::vector<NodeId> table_;
     NodeId zero_ = 0, one_ = 0;
 };
 

@@ -60,7 +60,8 @@ struct Derivative {
 Derivative time_derivative(Dag& dag, NodeId root, DerivativeRules& rules,
                            std::unordered_map<NodeId, NodeId>* memo = nullptr);
 
-/// d(root)/d(symbol s): other symbols are held fixed (a partial derivative).
+/// d(root)/d(symbol s): other symbols are held fixed (a partial derivative); time and pre(x)
+/// are held fixed too, delay(...) is a past value (derivative 0). A `memo` is valid for one s.
 Derivative partial_derivative(Dag& dag, NodeId root, std::int32_t s, DerivativeRules& rules,
                               std::unordered_map<NodeId, NodeId>* memo = nullptr);
 

@@ -18,6 +18,9 @@ struct EvalPoint {
     /// concatenated in input order), returned as all outputs concatenated row-major in output
     /// order. Unset: calls evaluate to NaN.
     std::function<std::vector<double>(std::int32_t function, std::span<const double> args)> call;
+    /// Index of the first element of output `output` in what `call` returns. Unset: every
+    /// output is taken as a scalar (index = output).
+    std::function<std::int64_t(std::int32_t function, std::int32_t output)> output_offset;
     /// pre(x): value of the symbol before the event; unset means the current value.
     std::span<const double> pre_symbols;
 };

@@ -166,9 +166,6 @@ TEST_CASE("copies and moves keep interning working") {
     Dag copy = moved;
     CHECK(copy.add(copy.symbol(0), copy.fn(Fn::Cos, copy.symbol(1))) == s);
     CHECK(copy.size() == moved.size());
-    // The moved-from Dag is fresh and usable.
-    CHECK(f.d.size() == 2);
-    CHECK(f.d.add(f.d.symbol(0), f.d.one()) != kNoNode);
     Dag assigned;
     assigned = copy;
     CHECK(assigned.fn(Fn::Cos, assigned.symbol(1)) == copy.fn(Fn::Cos, copy.symbol(1)));
