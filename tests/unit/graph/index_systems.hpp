@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <random>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -215,5 +216,38 @@ private:
     std::vector<std::vector<std::int32_t>> rows_;
     std::vector<std::int32_t> derivative_;
 };
+
+/// A DAE as its signature matrix: sigma[i][j] is the highest derivative order of variable j in
+/// equation i, or -1 where it does not occur.
+using Signature = std::vector<std::vector<std::int32_t>>;
+
+/// n x n, about half the entries absent, orders 0..2.
+inline Signature random_signature(std::mt19937& rng, std::int32_t n) {
+    Signature sigma(static_cast<std::size_t>(n),
+                    std::vector<std::int32_t>(static_cast<std::size_t>(n), -1));
+    std::uniform_int_distribution<std::int32_t> entry(-3, 2);
+    for (auto& row : sigma)
+        for (auto& e : row) e = std::max(-1, entry(rng));
+    return sigma;
+}
+
+/// Variable j gets columns for orders 0..max_i sigma_ij; equation i lists the highest one of
+/// each variable it has.
+inline void build_from_signature(const Signature& sigma, StructuralSystem& s) {
+    const std::size_t n = sigma.size();
+    std::vector<std::vector<std::int32_t>> column(n);  // variable j, order k
+    for (std::size_t j = 0; j < n; ++j) {
+        std::int32_t top = 0;
+        for (std::size_t i = 0; i < n; ++i) top = std::max(top, sigma[i][j]);
+        column[j].push_back(s.add_column());
+        for (std::int32_t k = 1; k <= top; ++k) column[j].push_back(s.der(column[j].back()));
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        std::vector<std::int32_t> row;
+        for (std::size_t j = 0; j < n; ++j)
+            if (sigma[i][j] >= 0) row.push_back(column[j][static_cast<std::size_t>(sigma[i][j])]);
+        s.add_row(row);
+    }
+}
 
 }  // namespace lbrm::graph::test

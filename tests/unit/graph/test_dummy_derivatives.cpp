@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <random>
 
 using namespace lbrm::graph;
 using namespace lbrm::graph::test;
@@ -380,4 +381,36 @@ TEST_CASE("dummy derivatives: a chain of coupled inertias (timings printed)") {
                         1e3 * std::chrono::duration<double>(t2 - t1).count());
         }
     }
+}
+
+TEST_CASE("dummy derivatives: random DAEs reduce to structural index 1") {
+    // Mattsson-Soederlind's guarantee: given the states, all equations (original and
+    // differentiated) determine every other column. Checked with an independent matching.
+    std::mt19937 rng(11);
+    std::int32_t checked = 0, with_dummies = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+        const std::int32_t n = std::uniform_int_distribution<std::int32_t>(1, 7)(rng);
+        StructuralSystem s;
+        build_from_signature(random_signature(rng, n), s);
+        const auto p = pantelides(s);
+        if (!p.ok) continue;
+        DummyDerivativeInput in;
+        in.system = &s;
+        in.pantelides = &p;
+        in.priority.resize(at(s.columns()));
+        for (auto& q : in.priority)
+            q = static_cast<StatePriority>(std::uniform_int_distribution<int>(-2, 2)(rng));
+        const auto ch = select_dummy_derivatives(in);
+        INFO("trial " << trial);
+        REQUIRE(ch.ok);
+        CHECK(structurally_index1(s, ch));
+        for (std::int32_t d : ch.dummy_columns) {  // dummies are closed under der()
+            const std::int32_t dd = s.derivative_column(d);
+            if (dd >= 0) CHECK(std::binary_search(ch.dummy_columns.begin(), ch.dummy_columns.end(), dd));
+        }
+        ++checked;
+        with_dummies += ch.dummy_columns.empty() ? 0 : 1;
+    }
+    MESSAGE("random DAEs: " << checked << " reduced, " << with_dummies << " with dummies");
+    CHECK(with_dummies > 100);
 }

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <random>
 #include <set>
 
 using namespace lbrm::graph;
@@ -312,4 +313,78 @@ TEST_CASE("pantelides: scale (timings printed)") {
         std::printf("pantelides: time per coupling, 10x larger chain: x%.2f\n",
                     per_coupling[1] / per_coupling[0]);
     }
+}
+
+namespace {
+
+// Pryce's structural analysis (J. D. Pryce 2001, "A simple structural analysis method for
+// DAEs", BIT 41): from a highest-value transversal, the fixed-point iteration
+// d_j = max_i sigma_ij + c_i, c_i = d_T(i) - sigma_iT(i) from c = 0 gives the smallest offsets
+// c, which are how often each equation must be differentiated; Pantelides must find the same.
+// Empty when no transversal exists (structurally singular). Brute force over permutations.
+std::vector<std::int32_t> pryce_offsets(const Signature& sigma) {
+    const std::size_t n = sigma.size();
+    std::vector<std::size_t> perm(n), best;
+    for (std::size_t i = 0; i < n; ++i) perm[i] = i;
+    std::int64_t best_value = -1;
+    do {
+        std::int64_t v = 0;
+        bool ok = true;
+        for (std::size_t i = 0; i < n && ok; ++i) {
+            ok = sigma[i][perm[i]] >= 0;
+            v += sigma[i][perm[i]];
+        }
+        if (ok && v > best_value) {
+            best_value = v;
+            best = perm;
+        }
+    } while (std::next_permutation(perm.begin(), perm.end()));
+    if (best_value < 0) return {};
+    std::vector<std::int32_t> c(n, 0), d(n, 0);
+    for (bool changed = true; changed;) {
+        changed = false;
+        for (std::size_t j = 0; j < n; ++j) {
+            d[j] = -1;
+            for (std::size_t i = 0; i < n; ++i)
+                if (sigma[i][j] >= 0) d[j] = std::max(d[j], sigma[i][j] + c[i]);
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::int32_t ci = d[best[i]] - sigma[i][best[i]];
+            if (ci != c[i]) changed = true;
+            c[i] = ci;
+        }
+    }
+    return c;
+}
+
+}  // namespace
+
+TEST_CASE("pantelides: differentiation counts equal Pryce's offsets on random DAEs") {
+    std::mt19937 rng(7);
+    std::int32_t singular = 0, reduced = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+        const std::int32_t n = std::uniform_int_distribution<std::int32_t>(1, 6)(rng);
+        StructuralSystem s;
+        const Signature sigma = random_signature(rng, n);
+        build_from_signature(sigma, s);
+        const auto expected = pryce_offsets(sigma);
+        const auto p = pantelides(s);
+        INFO("trial " << trial);
+        if (expected.empty()) {
+            CHECK_FALSE(p.ok);
+            CHECK_FALSE(p.failed_rows.empty());
+            ++singular;
+            continue;
+        }
+        check_result(s, p);
+        bool any = false;
+        for (std::int32_t i = 0; i < n; ++i) {
+            CHECK(times(p, i) == expected[at(i)]);
+            any = any || expected[at(i)] > 0;
+        }
+        reduced += any ? 1 : 0;
+    }
+    MESSAGE("random DAEs: " << singular << " singular, " << reduced << " needing differentiation");
+    CHECK(singular > 100);
+    CHECK(reduced > 100);
 }
