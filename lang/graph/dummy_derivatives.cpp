@@ -32,6 +32,9 @@ struct LevelBlock {
 
 // The structural rank test, kept incrementally: a matching of the accepted candidates to rows;
 // a candidate is independent iff an augmenting path from it reaches a free row. Iterative DFS.
+// The rows a failed search reached are matched, and so are all rows their columns reach: no
+// later augmenting path can pass through them (it could never leave), so they are skipped for
+// good, which bounds the cost of all rejections together by the block's size.
 class StructuralRank {
 public:
     explicit StructuralRank(const LevelBlock& b)
@@ -39,9 +42,11 @@ public:
 
     bool try_add(Index k) {
         ++stamp_;
-        // stack of (candidate, position in its entries); path rows are recorded for the flip
+        visited_.clear();
+        // stack of (candidate, position in its entries); via[i] is the row by which stack[i + 1]
+        // was reached
         std::vector<std::pair<Index, std::size_t>> stack{{k, 0}};
-        std::vector<Index> via;  // via[i]: the row by which stack[i + 1] was reached
+        std::vector<Index> via;
         while (!stack.empty()) {
             auto& [col, pos] = stack.back();
             const auto& rows = b_.entries[at(col)];
@@ -60,8 +65,9 @@ public:
             bool descended = false;
             while (pos < rows.size()) {
                 const Index r = rows[pos++];
-                if (row_seen_[at(r)] == stamp_) continue;
+                if (row_seen_[at(r)] == stamp_ || row_seen_[at(r)] == dead) continue;
                 row_seen_[at(r)] = stamp_;
+                visited_.push_back(r);
                 via.push_back(r);
                 stack.push_back({row_match_[at(r)], 0});
                 descended = true;
@@ -72,13 +78,16 @@ public:
                 if (!via.empty()) via.pop_back();
             }
         }
+        for (Index r : visited_) row_seen_[at(r)] = dead;
         return false;
     }
 
 private:
+    static constexpr Index dead = -1;
     const LevelBlock& b_;
     std::vector<Index> row_match_;  // local row -> candidate index
-    std::vector<Index> row_seen_;
+    std::vector<Index> row_seen_;   // stamp of the search that reached it, or dead
+    std::vector<Index> visited_;
     Index stamp_ = 0;
 };
 
