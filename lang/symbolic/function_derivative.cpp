@@ -8,7 +8,8 @@
 // Real protected locals. A companion has its primal's dimensions, and as initial value the
 // derivative of the primal's (a zero if the primal's does not vary), so a companion has a value
 // wherever its primal has one. Loop iterators, Integer, Boolean, String and enumeration locals
-// have no companion: their derivative is zero.
+// have no companion: their derivative is zero; nor have protected locals that cannot vary with
+// the inputs (activity analysis: never assigned from an expression reading a varying local).
 //
 // Statements: `v := e` becomes `$der.v := d(e); v := e` (the derivative first: e may read v);
 // `(a, b) := g(x)` becomes `($der.a, $der.b) := g'(x, dx); (a, b) := g(x)` with g' the
@@ -117,6 +118,55 @@ void collect_iterators(const std::vector<Statement>& body, std::vector<bool>& is
         collect_iterators(s.body, is_iterator);
         for (const auto& b : s.branches) collect_iterators(b.body, is_iterator);
     }
+}
+
+/// Does e read one of the `active` locals?
+bool reads_active(const ExprPtr& root, const std::vector<bool>& active) {
+    if (!root) return false;
+    std::vector<const flat::Expr*> stack{root.get()};
+    while (!stack.empty()) {
+        const flat::Expr* e = stack.back();
+        stack.pop_back();
+        if (e->kind == ExprKind::Local && e->index >= 0 &&
+            static_cast<std::size_t>(e->index) < active.size() &&
+            active[static_cast<std::size_t>(e->index)])
+            return true;
+        for (const ExprPtr& a : e->args)
+            if (a) stack.push_back(a.get());
+    }
+    return false;
+}
+
+/// The local an assignment target (`v`, `v[i]`) writes, or -1.
+std::int32_t target_slot(const ExprPtr& lhs) {
+    const flat::Expr* e = lhs.get();
+    if (e && e->kind == ExprKind::Index) e = e->args.empty() ? nullptr : e->args[0].get();
+    return e && e->kind == ExprKind::Local ? e->index : -1;
+}
+
+/// Marks the locals whose value may depend on the Real inputs (activity analysis, flow
+/// insensitive: a local assigned from an active expression anywhere is active everywhere, so it
+/// over-approximates, which is safe). Returns true when something changed.
+bool mark_active(const std::vector<Statement>& body, std::vector<bool>& active) {
+    bool changed = false;
+    auto mark = [&](std::int32_t slot) {
+        if (slot >= 0 && static_cast<std::size_t>(slot) < active.size() &&
+            !active[static_cast<std::size_t>(slot)]) {
+            active[static_cast<std::size_t>(slot)] = true;
+            changed = true;
+        }
+    };
+    for (const Statement& s : body) {
+        if (s.kind == StatementKind::Assign && s.lhs && reads_active(s.rhs, active)) {
+            if (s.lhs->kind == ExprKind::Tuple)
+                for (const ExprPtr& t : s.lhs->args) mark(target_slot(t));
+            else
+                mark(target_slot(s.lhs));
+        }
+        changed = mark_active(s.body, active) || changed;
+        for (const auto& b : s.branches) changed = mark_active(b.body, active) || changed;
+    }
+    return changed;
 }
 
 /// The statements of f.$der from those of f (already renumbered to f.$der's slots).
@@ -432,8 +482,23 @@ const FunctionDerivative* FunctionDeriver::derive_algorithm(std::int32_t f, std:
     const std::size_t n = src.locals.size();
     std::vector<bool> is_iterator(n, false);
     collect_iterators(src.body, is_iterator);
+    // Real inputs and outputs always have a companion (the calling convention); a protected
+    // local only when it can vary with the inputs
+    std::vector<bool> active(n, false);
+    for (std::int32_t s : src.inputs)
+        active[static_cast<std::size_t>(s)] =
+            src.locals[static_cast<std::size_t>(s)].type == flat::ScalarType::Real;
+    for (bool changed = true; changed;) {
+        changed = mark_active(src.body, active);
+        for (std::size_t s = 0; s < n; ++s)
+            if (!active[s] && reads_active(src.locals[s].default_value, active)) {
+                active[s] = true;
+                changed = true;
+            }
+    }
     auto has_companion = [&](std::size_t s) {
-        return src.locals[s].type == flat::ScalarType::Real && !is_iterator[s];
+        return src.locals[s].type == flat::ScalarType::Real && !is_iterator[s] &&
+               (active[s] || src.locals[s].role == flat::FunctionVar::Role::Output);
     };
     using Role = flat::FunctionVar::Role;
     flat::Function out;

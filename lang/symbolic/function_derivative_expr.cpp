@@ -425,7 +425,8 @@ bool ExprDeriver::binary_rule(const ExprPtr& ep, ExprPtr& out) {
             if (k && k->is_scalar() && k->is_numeric() && k->as_real() == 1) {
                 t1 = da;
             } else if (!(k && k->is_scalar() && k->is_numeric() && k->as_real() == 0)) {
-                ExprPtr p = ex::binary(Op::Pow, a, minus_one(b, Op::Sub), e.span);
+                bool square = k && k->is_scalar() && k->is_numeric() && k->as_real() == 2;
+                ExprPtr p = square ? a : ex::binary(Op::Pow, a, minus_one(b, Op::Sub), e.span);
                 t1 = ex::binary(Op::Mul, ex::binary(Op::Mul, b, p, e.span), da, e.span);
             }
         }

@@ -277,6 +277,41 @@ end M;
     CHECK(check_derivative(t.m, d, g, {q, A}) == 3 * (3 + 1 + 9));
 }
 
+TEST_CASE("broadcasting, linspace, fill, noEvent, smooth, homotopy, constant loops, asserts") {
+    Flat t(R"(
+function b
+  input Real x;
+  input Real v[3];
+  output Real w[3];
+  output Real s = 0;
+protected
+  Real c[3] = {1, 2, 3};
+algorithm
+  assert(x > -10, "x too small");
+  w := x .+ c;
+  w := w .* (c .- x) + linspace(x, 2 * x, 3) + fill(x ^ 2, 3) - 2 .^ v;
+  w := w + v ./ x + c ./ (1 + x ^ 2) + x ./ (c .+ 1);
+  for t in {0.5, 1.5} loop
+    s := s + noEvent(x * t) + smooth(1, t * v * v);
+  end for;
+  s := s + homotopy(x * x, x) + sum(c .^ x);
+end b;
+model M
+  Real w[3];
+  Real s;
+equation
+  (w, s) = b(time + 1, {time, 1, 2});
+end M;
+)");
+    symbolic::FunctionDeriver d(t.m);
+    CHECK(check_derivative(t.m, d, t.fn("b"), {Value::real(0.8), vec({0.2, -0.4, 1.3})}) == 12);
+    CHECK(check_derivative(t.m, d, t.fn("b"), {Value::real(-1.7), vec({2.2, 0.4, -1.3})}) == 12);
+    // c never varies with the inputs: no companion for it (activity analysis)
+    const flat::Function& g = t.m.functions[static_cast<std::size_t>(function_named(t.m, "b.$der"))];
+    for (const auto& v : g.locals) CHECK(v.name != "$der.c");
+    CHECK(g.locals.size() == 2 + 2 + 2 + 4);  // x, v, their derivatives, $der.w, $der.s, w, s, c, t
+}
+
 TEST_CASE("loops: for with an accumulator, while (Newton), break and return") {
     Flat t(R"(
 function poly
