@@ -1,12 +1,12 @@
 // Alias elimination: exact elimination of the integer-linear part of the equation system before
 // matching (as removeSimpleEquations / ModelingToolkit's alias elimination do).
 //
-// Equations of the forms `a = b`, `a = -b`, `a + b = 0`, `a = c` (c constant) and, through
-// exact integer elimination over the equations whose residual is an integer combination of at
+// Equations of the forms `a = b`, `a = -b`, `a + b = 0`, `a = c`, `a = b + c` (c constant) and,
+// through exact integer elimination over the equations whose residual is an integer combination of at
 // most two unknowns plus a constant, the aliases they imply together (`a = b`, `b = -c` gives
 // `a = -c`), are removed: each alias class keeps one representative (a state over an algebraic
 // variable, stateSelect priority, then a public one, then the shortest name), the others are
-// replaced by `sign * representative` or by the constant everywhere. Attributes merge into the
+// replaced by `sign * representative + offset` or by the constant everywhere. Attributes merge into the
 // representative: start (the fixed one wins; two different fixed starts are an error G020,
 // differing non-fixed starts a warning G021), nominal, min/max intersected (empty: G022),
 // stateSelect the strongest. An alias of a constant with a fixed start that differs is G023.
@@ -23,7 +23,9 @@
 
 namespace lbrm::dae {
 
-/// An eliminated symbol: symbol = sign * representative, or = value when representative < 0.
+/// An eliminated symbol: symbol = sign * representative + value (value is the constant offset of
+/// `a = b + c`, 0 for a plain alias), or symbol = value when representative < 0. The derivatives
+/// of an eliminated state are aliases too: der(y) = sign * der(representative) (value 0).
 struct Alias {
     std::int32_t symbol = -1;
     std::int32_t representative = -1;

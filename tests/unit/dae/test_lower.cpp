@@ -90,9 +90,9 @@ struct Point {
                     auto v = expr::try_evaluate(*d, ctx);
                     dims.push_back(v ? v->as_integer() : 1);
                 }
-                std::int64_t n = expr::element_count(dims);
+                std::int64_t count = expr::element_count(dims);
                 std::vector<expr::Value> el;
-                for (std::int64_t k = 0; k < n; ++k) {
+                for (std::int64_t k = 0; k < count; ++k) {
                     double x = args[pos++];
                     el.push_back(local.type == flat::ScalarType::Real
                                      ? expr::Value::real(x)
@@ -111,6 +111,21 @@ struct Point {
                     for (std::int64_t k = 0; k < o.element_count(); ++k)
                         flat_out.push_back(o.as_real(k));
             return flat_out;
+        };
+        // outputs come concatenated: output o starts after the elements of outputs < o
+        at.output_offset = [this](std::int32_t f, std::int32_t output) -> std::int64_t {
+            const auto& fn = sys.model.functions[static_cast<std::size_t>(f)];
+            std::int64_t offset = 0;
+            for (std::int32_t o = 0; o < output; ++o) {
+                const auto& local = fn.locals[static_cast<std::size_t>(fn.outputs[static_cast<std::size_t>(o)])];
+                std::int64_t count = 1;
+                for (const auto& d : local.dims) {
+                    auto v = d ? d->value : nullptr;
+                    count *= v ? v->as_integer() : 1;
+                }
+                offset += count;
+            }
+            return offset;
         };
         return symbolic::evaluate(sys.dag, n, at);
     }
@@ -394,7 +409,7 @@ function norm2
   input Real v[3];
   output Real s;
 algorithm
-  s := v[1]^2 + v[2]^2 + v[3]^2;
+  s := v * v;
 end norm2;
 function split
   input Real a;
