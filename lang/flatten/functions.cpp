@@ -39,6 +39,37 @@ std::string input_name(const ast::Expr* e, const flat::Function& fn, const char*
     return {};
 }
 
+// 12.7.1: a first-order derivative g takes f's inputs, then one derivative per Real input that is
+// not noDerivative/zeroDerivative; it returns one derivative per Real output.
+bool first_order_signature_ok(Flattener& fl, std::int32_t f, const flat::DerivativeAnnotation& a,
+                              syntax::Span where) {
+    const flat::Function& fn = fl.model.functions[static_cast<std::size_t>(f)];
+    const flat::Function& g = fl.model.functions[static_cast<std::size_t>(a.function)];
+    auto listed = [](const std::vector<std::string>& names, const std::string& n) {
+        return std::find(names.begin(), names.end(), n) != names.end();
+    };
+    std::size_t inputs = fn.inputs.size(), outputs = 0;
+    for (std::int32_t slot : fn.inputs) {
+        const flat::FunctionVar& v = fn.locals[static_cast<std::size_t>(slot)];
+        if (v.type == flat::ScalarType::Real && !listed(a.no_derivative, v.name) &&
+            !listed(a.zero_derivative, v.name))
+            ++inputs;
+    }
+    for (std::int32_t slot : fn.outputs)
+        if (fn.locals[static_cast<std::size_t>(slot)].type == flat::ScalarType::Real) ++outputs;
+    if (g.inputs.size() == inputs && g.outputs.size() == outputs) return true;
+    fl.diags.error(kDerivativeCode, where,
+                   fmt::format("derivative `{}` of function `{}` has {} input{} and {} output{}, "
+                               "expected {} and {}",
+                               g.name, fn.name, g.inputs.size(), g.inputs.size() == 1 ? "" : "s",
+                               g.outputs.size(), g.outputs.size() == 1 ? "" : "s", inputs,
+                               outputs));
+    fl.diags.note(syntax::Span{},
+                  "the inputs of the function, then one derivative per Real input not declared "
+                  "noDerivative or zeroDerivative; one derivative per Real output");
+    return false;
+}
+
 // annotation(derivative(order = k, noDerivative = u, zeroDerivative = v) = g, ...) -> the
 // function's `derivatives`, by increasing order. False after an error.
 bool read_derivative_annotations(Flattener& fl, ClassNode* fn, std::int32_t idx) {
@@ -74,6 +105,7 @@ bool read_derivative_annotations(Flattener& fl, ClassNode* fn, std::int32_t idx)
             continue;
         }
         flat::DerivativeAnnotation a;
+        std::size_t errors_before = diags.error_count();
         const flat::Function& self = model.functions[static_cast<std::size_t>(idx)];
         for (const auto& m : arg.mod->args) {
             if (m.kind != ast::ModArg::Kind::Modify || m.path.size() != 1) continue;
@@ -103,6 +135,12 @@ bool read_derivative_annotations(Flattener& fl, ClassNode* fn, std::int32_t idx)
         // may append to model.functions: `self` is not used past this point
         a.function = fl.function_index(g, target->span);
         if (a.function < 0) {
+            ok = false;
+            continue;
+        }
+        // (after an attribute error the expected signature is unknown: no follow-on error)
+        if (a.order == 1 && diags.error_count() == errors_before &&
+            !first_order_signature_ok(fl, idx, a, target->span)) {
             ok = false;
             continue;
         }

@@ -425,9 +425,9 @@ const FunctionDerivative* FunctionDeriver::from_annotation(std::int32_t f, std::
     return &derived_.insert_or_assign(f, fd).first->second;
 }
 
-const FunctionDerivative* FunctionDeriver::for_call(std::int32_t f,
-                                                    const std::vector<bool>& nonzero,
-                                                    std::string& why) {
+const FunctionDerivative* FunctionDeriver::derive_for_call(std::int32_t f,
+                                                           const std::vector<bool>& nonzero,
+                                                           std::string& why) {
     const FunctionDerivative* fd = derive(f, why);
     if (!fd) return nullptr;
     for (std::size_t k = 0; k < nonzero.size(); ++k) {
@@ -558,7 +558,7 @@ const FunctionDerivative* FunctionDeriver::derive_algorithm(std::int32_t f, std:
 
     detail::ExprDeriver d(model_, out, companion,
                           [this](std::int32_t g, const std::vector<bool>& nonzero, std::string& w) {
-                              return for_call(g, nonzero, w);
+                              return derive_for_call(g, nonzero, w);
                           });
     for (std::size_t s = 0; s < n; ++s) {
         if (companion_old[s] < 0) continue;

@@ -37,18 +37,20 @@ public:
     const FunctionDerivative* derive(std::int32_t f, std::string& why);
 
     /// Is the derivative `derive(f)` returns only valid when f's input k has a zero derivative
-    /// (a `zeroDerivative = k` of its annotation)? A caller whose argument k varies must not use
-    /// it; derive_algorithm(f) is the fallback.
+    /// (a `zeroDerivative = k` of its annotation; derivative_input[k] is then -1)? A caller whose
+    /// argument k varies must not use it: derive_for_call does the check.
     bool needs_zero_derivative(std::int32_t f, std::size_t k) const;
+
+    /// The derivative to call for one call of f whose arguments with a non-zero derivative are
+    /// marked in `nonzero` (by input position): derive(f), unless that is an annotation declaring
+    /// one of them zeroDerivative, then derive_algorithm(f).
+    const FunctionDerivative* derive_for_call(std::int32_t f, const std::vector<bool>& nonzero,
+                                              std::string& why);
 
     /// The derivative of f's algorithm (f.$der), ignoring any annotation, or nullptr with why.
     const FunctionDerivative* derive_algorithm(std::int32_t f, std::string& why);
 
 private:
-    /// The derivative to call for a call of f whose arguments with a non-zero derivative are
-    /// marked in `nonzero`: the annotation unless it needs a zero derivative there.
-    const FunctionDerivative* for_call(std::int32_t f, const std::vector<bool>& nonzero,
-                                       std::string& why);
     const FunctionDerivative* from_annotation(std::int32_t f, std::string& why);
 
     flat::FlatModel& model_;

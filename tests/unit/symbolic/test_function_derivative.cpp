@@ -584,6 +584,8 @@ end M;
 }
 
 TEST_CASE("derivative annotation of the wrong shape is a failure with the reason") {
+    // flattening rejects such an annotation (F016, tests/lang/functions); the deriver guards
+    // against flat models built otherwise: here the annotation is redirected after flattening
     Flat t(R"(
 function bad_der
   input Real x;
@@ -591,25 +593,36 @@ function bad_der
 algorithm
   dy := 2 * x;
 end bad_der;
+function f_der
+  input Real x;
+  input Real dx;
+  output Real dy;
+algorithm
+  dy := 2 * x * dx;
+end f_der;
 function f
   input Real x;
   output Real y;
 algorithm
   y := x ^ 2;
-  annotation(derivative = bad_der);
+  annotation(derivative = f_der);
 end f;
 model M
   Real r = f(time);
+  Real s = bad_der(time);
 end M;
 )");
+    std::int32_t f = t.fn("f");
+    REQUIRE(t.m.functions[static_cast<std::size_t>(f)].derivatives.size() == 1);
+    t.m.functions[static_cast<std::size_t>(f)].derivatives[0].function = t.fn("bad_der");
     symbolic::FunctionDeriver d(t.m);
     std::string why;
-    CHECK(d.derive(t.fn("f"), why) == nullptr);
+    CHECK(d.derive(f, why) == nullptr);
     CHECK(why == "derivative `bad_der` of `f` has 1 inputs, expected 2 (the inputs of `f`, then "
                  "one derivative per Real input not declared noDerivative or zeroDerivative)");
     // the failure is remembered
     std::string again;
-    CHECK(d.derive(t.fn("f"), again) == nullptr);
+    CHECK(d.derive(f, again) == nullptr);
     CHECK(again == why);
 }
 
