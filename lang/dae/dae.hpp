@@ -67,7 +67,11 @@ struct InitProblem {
     /// only with a check, so they stay in `redundant` to be checked at run time).
     std::vector<std::int32_t> assumed_fixed;
     std::vector<std::int32_t> redundant_equations;
-    std::vector<ScalarEquation> equations;  ///< its equations that are not in Dae::equations
+    /// Its equations that are not in Dae::equations: initial equations, `x = x.start` for
+    /// fixed = true, and the assumed ones. Equation ids of `blocks` and `redundant_equations`
+    /// below Dae::equations.size() are into Dae::equations, the others into this list (minus
+    /// Dae::equations.size()).
+    std::vector<ScalarEquation> equations;
 };
 
 /// Sizes and times of one pass, for `lbrm flatten --reduced` and `lbrm check --json`.
@@ -85,16 +89,23 @@ struct Dae {
     std::vector<Alias> aliases;
     std::vector<std::int32_t> states;       ///< by IDA order
     std::vector<std::int32_t> derivatives;  ///< derivatives[i] = der(states[i])
+    /// der(v) of model variables v that index reduction made algebraic (v is no state then);
+    /// the higher derivatives it created (der(der(x))) have role DummyDerivative too but are
+    /// not listed here.
     std::vector<std::int32_t> dummy_derivatives;
     std::vector<std::int32_t> algebraic_components;  ///< tearing variables that are IDA components
     std::vector<Block> blocks;
     /// Sparsity of dF/dy and dF/dy' over F rows x IDA components (y = states then algebraic
     /// components), with the symbolic entries (total derivatives through the blocks' assignments;
     /// kNoNode where an entry is structurally zero for that part).
+    /// `numeric`: the entry depends on the row through the solution of a Linear block (or a
+    /// function without derivative), which has no symbolic form here; d_y/d_yp then hold only
+    /// the part that does not, and the runtime approximates the entry (a finite difference).
     struct JacobianEntry {
         std::int32_t row = 0, column = 0;
         NodeId d_y = symbolic::kNoNode;
         NodeId d_yp = symbolic::kNoNode;
+        bool numeric = false;
     };
     std::vector<JacobianEntry> jacobian;
     InitProblem init;

@@ -1,0 +1,337 @@
+// Causalization: a square system -> blocks evaluated one after the other (dae.hpp).
+//
+// A perfect matching (Hopcroft-Karp) and Tarjan's BLT give the blocks. A scalar block is an
+// explicit assignment when the equation is linear in its variable (symbolic::solve_for); a loop
+// is torn (Cellier's heuristic, graph::tear) with the incidences that can be solved explicitly
+// (solvability Constant or Parameter: the coefficient cannot vanish at run time) as the allowed
+// assignments. The torn loop is Linear when its residuals are affine in the tearing variables
+// (the total derivatives through the loop's assignments are free of the loop's unknowns): the
+// matrix is those derivatives. Otherwise it is a Residual block, whose tearing variables the
+// integrator (or Newton at initialization) iterates on.
+//
+// Variables the integrator gives (state derivatives, `CausalSystem::given`) are never assigned:
+// they are kept out of the solvable incidences, so tearing must make them tearing variables, and a
+// block that holds one is a Residual block (each of its residuals is a row of F).
+#include "lang/dae/reduce_internal.hpp"
+#include "lang/graph/blt.hpp"
+#include "lang/graph/dulmage_mendelsohn.hpp"
+#include "lang/graph/matching.hpp"
+#include "lang/graph/tearing.hpp"
+#include "lang/symbolic/solve.hpp"
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <unordered_map>
+
+namespace lbrm::dae::detail {
+
+namespace {
+
+bool is_explicitly_solvable(symbolic::Solvability s) {
+    return s == symbolic::Solvability::Constant || s == symbolic::Solvability::Parameter;
+}
+
+class Causalizer {
+public:
+    Causalizer(EquationSystem& sys, ReductionRules& rules, const CausalSystem& system,
+               std::int32_t max_tearing_block, syntax::Diagnostics& diags, CausalStats& stats)
+        : sys_(sys), rules_(rules), cs_(system), max_tearing_(max_tearing_block), diags_(diags),
+          stats_(stats) {
+        unknown_.assign(sys.symbols.size(), 0);
+        mark_.assign(sys.symbols.size(), 0);
+        for (std::int32_t s : cs_.column_symbol) unknown_[static_cast<std::size_t>(s)] = 1;
+        is_unknown_ = [this](std::int32_t s) {
+            return static_cast<std::size_t>(s) < unknown_.size() &&
+                   unknown_[static_cast<std::size_t>(s)];
+        };
+    }
+
+    std::optional<std::vector<Block>> run() {
+        const graph::Bipartite& g = cs_.incidence;
+        Stopwatch blt_time;
+        graph::Matching m = graph::maximum_matching(g);
+        if (!m.perfect()) {
+            report_singular(m);
+            return std::nullopt;
+        }
+        std::vector<graph::Block> order = graph::blt(g, m);
+        stats_.blt_seconds = blt_time.seconds();
+
+        Stopwatch tearing_time;
+        build_solvable(order);
+        std::vector<Block> blocks;
+        blocks.reserve(order.size());
+        bool ok = true;
+        for (const graph::Block& b : order) {
+            std::optional<Block> block =
+                b.rows.size() == 1 ? scalar_block(b.rows[0], b.columns[0]) : loop_block(b);
+            if (!block) {
+                ok = false;
+                continue;
+            }
+            switch (block->kind) {
+            case BlockKind::Explicit: ++stats_.explicit_blocks; break;
+            case BlockKind::Linear: ++stats_.linear_blocks; break;
+            case BlockKind::Residual: ++stats_.residual_blocks; break;
+            }
+            blocks.push_back(std::move(*block));
+        }
+        stats_.tearing_seconds = tearing_time.seconds();
+        if (!ok) return std::nullopt;
+        return blocks;
+    }
+
+private:
+    std::int32_t symbol(std::int32_t c) const {
+        return cs_.column_symbol[static_cast<std::size_t>(c)];
+    }
+    bool given(std::int32_t c) const {
+        return !cs_.given.empty() && cs_.given[static_cast<std::size_t>(c)];
+    }
+    bool discrete(std::int32_t c) const {
+        return !cs_.discrete.empty() && cs_.discrete[static_cast<std::size_t>(c)];
+    }
+    NodeId residual(std::int32_t r) const { return cs_.residuals[static_cast<std::size_t>(r)]; }
+    const std::string& name(std::int32_t c) const {
+        return sys_.symbols[static_cast<std::size_t>(symbol(c))].name;
+    }
+
+    void report_singular(const graph::Matching& m) {
+        graph::DulmageMendelsohn dm = graph::dulmage_mendelsohn(cs_.incidence, m);
+        std::vector<std::int32_t> vars;
+        for (std::int32_t c : dm.free_columns) vars.push_back(symbol(c));
+        Span span = dm.free_rows.empty() ? Span{} : cs_.span_of(dm.free_rows.front());
+        diags_.error("G042", span,
+                     fmt::format("the system to solve is structurally singular: {} equations "
+                                 "cannot be matched, and {} variables have no equation{}",
+                                 dm.free_rows.size(), dm.free_columns.size(),
+                                 vars.empty() ? "" : ": " + name_list(sys_, vars)));
+        for (std::size_t i = 0; i < dm.over_rows.size() && i < 20; ++i)
+            diags_.note(cs_.span_of(dm.over_rows[i]),
+                        fmt::format("over-determined equation {}", cs_.describe_row(dm.over_rows[i])));
+    }
+
+    // The explicitly solvable incidences of the rows of loops (other rows stay empty).
+    void build_solvable(const std::vector<graph::Block>& order) {
+        std::vector<std::vector<std::int32_t>> rows(static_cast<std::size_t>(cs_.incidence.rows));
+        std::vector<char> in_block(static_cast<std::size_t>(cs_.incidence.columns), 0);
+        for (const graph::Block& b : order) {
+            if (b.rows.size() < 2) continue;
+            for (std::int32_t c : b.columns) in_block[static_cast<std::size_t>(c)] = 1;
+            for (std::int32_t r : b.rows)
+                for (std::int32_t c : cs_.incidence.row(r)) {
+                    if (!in_block[static_cast<std::size_t>(c)] || given(c)) continue;
+                    if (is_explicitly_solvable(
+                            symbolic::solvability(sys_.dag, residual(r), symbol(c), is_unknown_)))
+                        rows[static_cast<std::size_t>(r)].push_back(c);
+                }
+            for (std::int32_t c : b.columns) in_block[static_cast<std::size_t>(c)] = 0;
+        }
+        solvable_ = graph::Bipartite::from_rows(cs_.incidence.columns, rows);
+    }
+
+    std::optional<Block> scalar_block(std::int32_t r, std::int32_t c) {
+        Block block;
+        const std::int32_t s = symbol(c);
+        block.symbols = {s};
+        if (!given(c)) {
+            auto how = symbolic::solvability(sys_.dag, residual(r), s, is_unknown_);
+            // A coefficient that depends on unknowns (`x * y = 1` for y) is still solved
+            // explicitly: a zero there is a singular point of the model the run-time reports
+            // with the equation's span.
+            if (how != symbolic::Solvability::Nonlinear && how != symbolic::Solvability::None) {
+                if (auto value = symbolic::solve_for(sys_.dag, residual(r), s)) {
+                    block.kind = BlockKind::Explicit;
+                    block.inner.push_back({s, *value, cs_.equation_of[static_cast<std::size_t>(r)]});
+                    return block;
+                }
+            }
+            if (discrete(c)) {
+                diags_.error("G040", cs_.span_of(r),
+                             fmt::format("unsupported: the discrete variable `{}` cannot be "
+                                         "solved for explicitly from {}",
+                                         name(c), cs_.describe_row(r)));
+                return std::nullopt;
+            }
+        }
+        block.kind = BlockKind::Residual;
+        block.tearing = {s};
+        block.residuals = {residual(r)};
+        block.residual_equations = {cs_.equation_of[static_cast<std::size_t>(r)]};
+        auto lf = symbolic::linear_form(sys_.dag, residual(r), s);
+        if (!lf) {
+            block.nonlinear = true;
+        } else {
+            mark(block.symbols, 1);
+            block.nonlinear = depends_on_marked(lf->coefficient);
+            mark(block.symbols, 0);
+        }
+        return block;
+    }
+
+    // Marks of the symbols of the block being built (mark_ is all zero between blocks).
+    void mark(const std::vector<std::int32_t>& symbols, char value) {
+        for (std::int32_t s : symbols) mark_[static_cast<std::size_t>(s)] = value;
+    }
+    bool marked(std::int32_t s) const {
+        return static_cast<std::size_t>(s) < mark_.size() && mark_[static_cast<std::size_t>(s)];
+    }
+    bool depends_on_marked(NodeId node) {
+        scratch_.clear();
+        symbolic::collect_symbols(sys_.dag, node, scratch_);
+        for (std::int32_t s : scratch_)
+            if (marked(s)) return true;
+        return false;
+    }
+
+    std::optional<Block> loop_block(const graph::Block& b) {
+        Block block;
+        for (std::int32_t c : b.columns) block.symbols.push_back(symbol(c));
+        stats_.loop_unknowns += static_cast<std::int64_t>(b.columns.size());
+
+        graph::TearingInput in;
+        in.incidence = &cs_.incidence;
+        in.solvable = &solvable_;
+        in.max_block_size = max_tearing_;
+        graph::Tearing t = graph::tear(b, in);
+        stats_.torn_unknowns += static_cast<std::int64_t>(t.tearing_columns.size());
+
+        bool ok = true;
+        for (std::int32_t c : t.tearing_columns)
+            if (discrete(c)) {
+                diags_.error("G040", cs_.span_of(b.rows.front()),
+                             fmt::format("unsupported: the discrete variable `{}` is part of an "
+                                         "algebraic loop of {} equations and cannot be solved "
+                                         "for explicitly",
+                                         name(c), b.rows.size()));
+                ok = false;
+            }
+        for (std::size_t k = 0; k < t.inner_rows.size(); ++k) {
+            const std::int32_t r = t.inner_rows[k], c = t.inner_columns[k];
+            auto value = symbolic::solve_for(sys_.dag, residual(r), symbol(c));
+            if (!value) {
+                diags_.error("G049", cs_.span_of(r),
+                             fmt::format("internal: tearing assigned `{}` from {}, which cannot "
+                                         "be solved for it",
+                                         name(c), cs_.describe_row(r)));
+                ok = false;
+                continue;
+            }
+            block.inner.push_back({symbol(c), *value, cs_.equation_of[static_cast<std::size_t>(r)]});
+        }
+        if (!ok) return std::nullopt;
+        bool has_given = false;
+        for (std::int32_t c : t.tearing_columns) {
+            block.tearing.push_back(symbol(c));
+            has_given = has_given || given(c);
+        }
+        for (std::int32_t r : t.residual_rows) {
+            block.residuals.push_back(residual(r));
+            block.residual_equations.push_back(cs_.equation_of[static_cast<std::size_t>(r)]);
+        }
+
+        mark(block.symbols, 1);
+        // Unmarked on every return (a copy: `block` may be moved out before this runs).
+        struct Unmark {
+            Causalizer* self;
+            std::vector<std::int32_t> symbols;
+            ~Unmark() { self->mark(symbols, 0); }
+        } unmark{this, block.symbols};
+        const bool untorn = static_cast<std::int32_t>(b.rows.size()) > max_tearing_;
+        if (untorn) {
+            // No dense matrix for a loop this large: it stays a Residual block (the integrator's
+            // sparse Jacobian solves it); linearity is checked equation by equation.
+            block.kind = BlockKind::Residual;
+            for (std::size_t i = 0; i < block.residuals.size() && !block.nonlinear; ++i) {
+                std::vector<std::int32_t> syms;
+                symbolic::collect_symbols(sys_.dag, block.residuals[i], syms);
+                for (std::int32_t s : syms) {
+                    if (!marked(s)) continue;
+                    auto lf = symbolic::linear_form(sys_.dag, block.residuals[i], s);
+                    if (!lf || depends_on_marked(lf->coefficient)) {
+                        block.nonlinear = true;
+                        break;
+                    }
+                }
+            }
+            return block;
+        }
+
+        // d residual / d tearing through the inner assignments (forward mode).
+        std::unordered_map<std::int32_t, SparseDerivative> d;
+        for (std::size_t j = 0; j < block.tearing.size(); ++j)
+            d[block.tearing[j]] = {{static_cast<std::int32_t>(j), sys_.dag.one()}};
+        auto lookup = [&d](std::int32_t s) -> const SparseDerivative* {
+            auto it = d.find(s);
+            return it == d.end() ? nullptr : &it->second;
+        };
+        bool failed = false;
+        for (const Assignment& a : block.inner)
+            d[a.symbol] = chain_rule(sys_.dag, rules_, a.value, lookup, failed);
+        const std::size_t n = block.tearing.size();
+        std::vector<NodeId> matrix(n * n, sys_.dag.zero());
+        for (std::size_t i = 0; i < n; ++i)
+            for (const auto& [j, entry] :
+                 chain_rule(sys_.dag, rules_, block.residuals[i], lookup, failed))
+                matrix[i * n + static_cast<std::size_t>(j)] = entry;
+        bool linear = !failed;
+        for (std::size_t k = 0; k < matrix.size() && linear; ++k)
+            if (!sys_.dag.is_constant(matrix[k]) && depends_on_marked(matrix[k]))
+                linear = false;
+        if (has_given || !linear) {
+            block.kind = BlockKind::Residual;
+            block.nonlinear = !linear;
+            return block;
+        }
+        // A matrix of constants can be checked now: a singular one is an error of the model
+        // (equations that are linearly dependent, like `x + y = 1; 2*x + 2*y = 3`).
+        bool all_constant = true;
+        for (NodeId e : matrix) all_constant = all_constant && sys_.dag.is_constant(e);
+        if (all_constant) {
+            Eigen::MatrixXd a(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+            for (std::size_t i = 0; i < n; ++i)
+                for (std::size_t j = 0; j < n; ++j)
+                    a(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+                        *sys_.dag.constant_value(matrix[i * n + j]);
+            Eigen::FullPivLU<Eigen::MatrixXd> lu(a);
+            if (lu.rank() < static_cast<Eigen::Index>(n)) {
+                diags_.error("G041", cs_.span_of(t.residual_rows.front()),
+                             fmt::format("singular linear system: the {} equations of this "
+                                         "loop are linearly dependent in {}",
+                                         b.rows.size(), name_list(sys_, block.symbols)));
+                for (std::size_t i = 0; i < b.rows.size() && i < 20; ++i)
+                    diags_.note(cs_.span_of(b.rows[i]),
+                                fmt::format("equation {}", cs_.describe_row(b.rows[i])));
+                return std::nullopt;
+            }
+        }
+        block.kind = BlockKind::Linear;
+        block.matrix = std::move(matrix);
+        return block;
+    }
+
+    EquationSystem& sys_;
+    ReductionRules& rules_;
+    const CausalSystem& cs_;
+    std::int32_t max_tearing_;
+    syntax::Diagnostics& diags_;
+    CausalStats& stats_;
+    std::vector<char> unknown_;
+    std::vector<char> mark_;
+    std::function<bool(std::int32_t)> is_unknown_;
+    graph::Bipartite solvable_;
+    std::vector<std::int32_t> scratch_;
+};
+
+}  // namespace
+
+std::optional<std::vector<Block>> causalize(EquationSystem& sys, ReductionRules& rules,
+                                            const CausalSystem& system,
+                                            std::int32_t max_tearing_block,
+                                            syntax::Diagnostics& diags, CausalStats& stats) {
+    return Causalizer(sys, rules, system, max_tearing_block, diags, stats).run();
+}
+
+}  // namespace lbrm::dae::detail

@@ -1,0 +1,49 @@
+// The forward-mode chain rule over the DAG (reduce_internal.hpp): what Linear blocks need for
+// their matrix (d residual / d tearing through the block's assignments) and the Jacobian for
+// its total derivatives (through every block).
+#include "lang/dae/reduce_internal.hpp"
+
+#include <algorithm>
+
+namespace lbrm::dae::detail {
+
+SparseDerivative chain_rule(symbolic::Dag& dag, symbolic::DerivativeRules& rules, NodeId root,
+                            const std::function<const SparseDerivative*(std::int32_t)>& derivative_of,
+                            bool& failed) {
+    std::vector<std::int32_t> symbols;
+    symbolic::collect_symbols(dag, root, symbols);
+    SparseDerivative terms;
+    for (std::int32_t s : symbols) {
+        const SparseDerivative* ds = derivative_of(s);
+        if (!ds || ds->empty()) continue;
+        symbolic::Derivative p = symbolic::partial_derivative(dag, root, s, rules);
+        if (!p) {
+            failed = true;
+            continue;
+        }
+        if (auto v = dag.constant_value(p.node); v && *v == 0.0) continue;
+        for (const auto& [seed, d] : *ds) terms.emplace_back(seed, dag.mul(p.node, d));
+    }
+    if (terms.size() > 1) {
+        std::stable_sort(terms.begin(), terms.end(),
+                         [](const auto& a, const auto& b) { return a.first < b.first; });
+    }
+    SparseDerivative out;
+    for (std::size_t i = 0; i < terms.size();) {
+        std::size_t j = i + 1;
+        while (j < terms.size() && terms[j].first == terms[i].first) ++j;
+        NodeId sum;
+        if (j == i + 1) {
+            sum = terms[i].second;
+        } else {
+            std::vector<NodeId> parts;
+            for (std::size_t k = i; k < j; ++k) parts.push_back(terms[k].second);
+            sum = dag.add(parts);
+        }
+        if (auto v = dag.constant_value(sum); !(v && *v == 0.0)) out.emplace_back(terms[i].first, sum);
+        i = j;
+    }
+    return out;
+}
+
+}  // namespace lbrm::dae::detail

@@ -1,0 +1,159 @@
+// The symbolic Jacobian of F(t, y, y') = 0 (dae.hpp): for each row of F (a residual of a Residual
+// block) its derivatives with respect to the IDA components y (states, then algebraic tearing
+// variables) and y' (state derivatives), total derivatives through every assignment the row
+// depends on. Forward mode over the blocks in evaluation order: each computed symbol carries its
+// sparse derivative with respect to the components (seeds), so the cost is the size of the
+// assignments times the number of components each depends on (no pass over all rows x columns).
+//
+// Left out: derivatives through the solution of a Linear block (z = A^-1 b has no DAG form);
+// entries reached that way are marked `numeric` for the runtime to approximate.
+#include "lang/dae/reduce_internal.hpp"
+
+#include <algorithm>
+
+namespace lbrm::dae::detail {
+
+namespace {
+
+using SeedSet = std::vector<std::int32_t>;  // sorted, unique
+
+void merge_into(SeedSet& into, const SeedSet& from) {
+    if (from.empty()) return;
+    SeedSet out;
+    out.reserve(into.size() + from.size());
+    std::set_union(into.begin(), into.end(), from.begin(), from.end(), std::back_inserter(out));
+    into.swap(out);
+}
+
+SeedSet seeds_of(const SparseDerivative& d) {
+    SeedSet s;
+    s.reserve(d.size());
+    for (const auto& [seed, node] : d) s.push_back(seed);
+    return s;
+}
+
+class Forward {
+public:
+    Forward(Dae& dae, ReductionRules& rules) : dae_(dae), rules_(rules) {
+        const std::size_t n = dae.system.symbols.size();
+        d_.resize(n);
+        numeric_.resize(n);
+    }
+
+    void seed(std::int32_t s, std::int32_t index) {
+        d_[static_cast<std::size_t>(s)] = {{index, dae_.system.dag.one()}};
+    }
+
+    // The derivative of a value, and the seeds it depends on non-symbolically.
+    std::pair<SparseDerivative, SeedSet> of(NodeId value) {
+        bool failed = false;
+        SparseDerivative d = chain_rule(
+            dae_.system.dag, rules_, value,
+            [this](std::int32_t s) -> const SparseDerivative* {
+                return &d_[static_cast<std::size_t>(s)];
+            },
+            failed);
+        SeedSet numeric;
+        symbols_.clear();
+        symbolic::collect_symbols(dae_.system.dag, value, symbols_);
+        for (std::int32_t s : symbols_) {
+            merge_into(numeric, numeric_[static_cast<std::size_t>(s)]);
+            // A partial derivative that could not be formed: everything that symbol depends on
+            // becomes numeric (conservative).
+            if (failed) merge_into(numeric, seeds_of(d_[static_cast<std::size_t>(s)]));
+        }
+        return {std::move(d), std::move(numeric)};
+    }
+
+    void assign(std::int32_t s, NodeId value) {
+        auto [d, numeric] = of(value);
+        d_[static_cast<std::size_t>(s)] = std::move(d);
+        numeric_[static_cast<std::size_t>(s)] = std::move(numeric);
+    }
+
+    // A Linear block: its unknowns depend on everything its equations depend on, numerically.
+    void linear_block(const Block& b) {
+        SeedSet numeric;
+        auto add = [&](NodeId value) {
+            symbols_.clear();
+            symbolic::collect_symbols(dae_.system.dag, value, symbols_);
+            for (std::int32_t s : symbols_) {
+                merge_into(numeric, numeric_[static_cast<std::size_t>(s)]);
+                merge_into(numeric, seeds_of(d_[static_cast<std::size_t>(s)]));
+            }
+        };
+        for (const Assignment& a : b.inner) add(a.value);
+        for (NodeId r : b.residuals) add(r);
+        for (NodeId e : b.matrix) add(e);
+        for (std::int32_t s : b.symbols) {
+            d_[static_cast<std::size_t>(s)].clear();
+            numeric_[static_cast<std::size_t>(s)] = numeric;
+        }
+    }
+
+private:
+    Dae& dae_;
+    ReductionRules& rules_;
+    std::vector<SparseDerivative> d_;
+    std::vector<SeedSet> numeric_;
+    std::vector<std::int32_t> symbols_;
+};
+
+}  // namespace
+
+void build_jacobian(Dae& dae, ReductionRules& rules) {
+    dae.jacobian.clear();
+    const auto n_states = static_cast<std::int32_t>(dae.states.size());
+    const auto n_y = n_states + static_cast<std::int32_t>(dae.algebraic_components.size());
+    Forward fw(dae, rules);
+    for (std::int32_t i = 0; i < n_states; ++i) {
+        fw.seed(dae.states[static_cast<std::size_t>(i)], i);
+        fw.seed(dae.derivatives[static_cast<std::size_t>(i)], n_y + i);
+    }
+    for (std::size_t k = 0; k < dae.algebraic_components.size(); ++k)
+        fw.seed(dae.algebraic_components[k], n_states + static_cast<std::int32_t>(k));
+
+    std::int32_t row = 0;
+    for (const Block& b : dae.blocks) {
+        switch (b.kind) {
+        case BlockKind::Explicit:
+            for (const Assignment& a : b.inner) fw.assign(a.symbol, a.value);
+            break;
+        case BlockKind::Linear: fw.linear_block(b); break;
+        case BlockKind::Residual: {
+            for (const Assignment& a : b.inner) fw.assign(a.symbol, a.value);
+            for (NodeId r : b.residuals) {
+                auto [d, numeric] = fw.of(r);
+                // Seeds y (column c) and y' (column c - n_y) of one column share an entry.
+                std::vector<Dae::JacobianEntry> entries;
+                for (const auto& [seed, node] : d) {
+                    if (seed < n_y) entries.push_back({row, seed, node, symbolic::kNoNode, false});
+                    else entries.push_back({row, seed - n_y, symbolic::kNoNode, node, false});
+                }
+                for (std::int32_t seed : numeric)
+                    entries.push_back({row, seed < n_y ? seed : seed - n_y, symbolic::kNoNode,
+                                       symbolic::kNoNode, true});
+                std::stable_sort(entries.begin(), entries.end(),
+                                 [](const auto& x, const auto& y) { return x.column < y.column; });
+                std::size_t kept = 0;
+                for (std::size_t i = 0; i < entries.size(); ++i) {
+                    if (kept > 0 && entries[kept - 1].column == entries[i].column) {
+                        auto& e = entries[kept - 1];
+                        if (entries[i].d_y != symbolic::kNoNode) e.d_y = entries[i].d_y;
+                        if (entries[i].d_yp != symbolic::kNoNode) e.d_yp = entries[i].d_yp;
+                        e.numeric = e.numeric || entries[i].numeric;
+                    } else {
+                        entries[kept++] = entries[i];
+                    }
+                }
+                entries.resize(kept);
+                dae.jacobian.insert(dae.jacobian.end(), entries.begin(), entries.end());
+                ++row;
+            }
+            break;
+        }
+        }
+    }
+}
+
+}  // namespace lbrm::dae::detail
