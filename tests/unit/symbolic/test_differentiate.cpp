@@ -3,6 +3,7 @@
 #include "lang/symbolic/differentiate.hpp"
 
 #include "lang/symbolic/evaluate.hpp"
+#include "lang/symbolic/print.hpp"
 #include "random_expression.hpp"
 
 #include <doctest/doctest.h>
@@ -192,7 +193,7 @@ TEST_CASE("differentiation failures are reported, not crashed on") {
     CHECK(time_derivative(d, e, rules));
 }
 
-TEST_CASE("a 200,000-node chain: built, differentiated, substituted, evaluated") {
+TEST_CASE("a 200,000-node chain: built, differentiated, substituted, printed, evaluated") {
     Dag d;
     FakeFunctions rules;
     const NodeId x = d.symbol(0);
@@ -206,6 +207,12 @@ TEST_CASE("a 200,000-node chain: built, differentiated, substituted, evaluated")
     REQUIRE(dx);
     const NodeId y = d.symbol(1);
     const NodeId swapped = substitute(d, e, [&](std::int32_t s) { return s == 0 ? y : kNoNode; });
+    // Printed (the substituted chain; its derivative as a tree is quadratic in size, the DAG
+    // shares cos(e_k) and e_k).
+    const std::string text = to_string(d, swapped, {});
+    CHECK(text.starts_with("0.001 * s1 + sin(0.001 * s1 + sin("));
+    CHECK(text.find("s0") == std::string::npos);
+    CHECK(text.size() > 200000 * std::string("sin() + 0.001 * s1").size());
     Values v{};
     v[0] = 0.3;
     v[1] = 0.3;
