@@ -31,51 +31,34 @@ struct LevelBlock {
 };
 
 // The structural rank test, kept incrementally: a matching of the accepted candidates to rows;
-// a candidate is independent iff an augmenting path from it reaches a free row. Iterative DFS.
+// a candidate is independent iff an augmenting path from it reaches a free row. Breadth-first,
+// so the path found is a shortest one: in a chain of coupled bodies a depth-first search walks
+// the whole chain before the free row next door (quadratic over the level).
 // The rows a failed search reached are matched, and so are all rows their columns reach: no
 // later augmenting path can pass through them (it could never leave), so they are skipped for
 // good, which bounds the cost of all rejections together by the block's size.
 class StructuralRank {
 public:
     explicit StructuralRank(const LevelBlock& b)
-        : b_(b), row_match_(b.rows.size(), none), row_seen_(b.rows.size(), 0) {}
+        : b_(b), row_match_(b.rows.size(), none), row_seen_(b.rows.size(), 0),
+          row_parent_(b.rows.size(), none), column_row_(b.candidates.size(), none) {}
 
     bool try_add(Index k) {
         ++stamp_;
         visited_.clear();
-        // stack of (candidate, position in its entries); via[i] is the row by which stack[i + 1]
-        // was reached
-        std::vector<std::pair<Index, std::size_t>> stack{{k, 0}};
-        std::vector<Index> via;
-        while (!stack.empty()) {
-            auto& [col, pos] = stack.back();
-            const auto& rows = b_.entries[at(col)];
-            // lookahead: a free row of this column ends the path at once
-            Index free_row = none;
-            for (Index r : rows)
-                if (row_match_[at(r)] == none) {
-                    free_row = r;
-                    break;
-                }
-            if (free_row != none) {
-                via.push_back(free_row);
-                for (std::size_t i = 0; i < stack.size(); ++i) row_match_[at(via[i])] = stack[i].first;
-                return true;
-            }
-            bool descended = false;
-            while (pos < rows.size()) {
-                const Index r = rows[pos++];
+        queue_.assign(1, k);
+        for (std::size_t head = 0; head < queue_.size(); ++head) {
+            const Index col = queue_[head];
+            for (Index r : b_.entries[at(col)]) {
                 if (row_seen_[at(r)] == stamp_ || row_seen_[at(r)] == dead) continue;
                 row_seen_[at(r)] = stamp_;
                 visited_.push_back(r);
-                via.push_back(r);
-                stack.push_back({row_match_[at(r)], 0});
-                descended = true;
-                break;
-            }
-            if (!descended) {
-                stack.pop_back();
-                if (!via.empty()) via.pop_back();
+                row_parent_[at(r)] = col;
+                if (row_match_[at(r)] == none) {
+                    augment(r);
+                    return true;
+                }
+                queue_.push_back(row_match_[at(r)]);
             }
         }
         for (Index r : visited_) row_seen_[at(r)] = dead;
@@ -83,11 +66,24 @@ public:
     }
 
 private:
+    // Flips the path ending at free row r: each column on it takes the row it reached.
+    void augment(Index r) {
+        while (r != none) {
+            const Index col = row_parent_[at(r)];
+            const Index previous = column_row_[at(col)];
+            row_match_[at(r)] = col;
+            column_row_[at(col)] = r;
+            r = previous;
+        }
+    }
+
     static constexpr Index dead = -1;
     const LevelBlock& b_;
-    std::vector<Index> row_match_;  // local row -> candidate index
-    std::vector<Index> row_seen_;   // stamp of the search that reached it, or dead
-    std::vector<Index> visited_;
+    std::vector<Index> row_match_;   // local row -> candidate index
+    std::vector<Index> row_seen_;    // stamp of the search that reached it, or dead
+    std::vector<Index> row_parent_;  // the column the current search reached the row from
+    std::vector<Index> column_row_;  // candidate index -> its row
+    std::vector<Index> visited_, queue_;
     Index stamp_ = 0;
 };
 

@@ -1,30 +1,37 @@
 // Pantelides' algorithm (C. C. Pantelides 1988, "The consistent initialization of differential-
-// algebraic systems", SIAM J. Sci. Stat. Comput. 9(2)), with its AUGMENTPATH as augment_from.
+// algebraic systems", SIAM J. Sci. Stat. Comput. 9(2)).
 //
-// The search works on highest derivatives only: a column with a derivative column is not a
-// candidate (its derivative is). A row whose search fails lies in a structurally singular subset
-// (the coloured rows, with fewer highest columns than rows): every coloured column gets its
-// derivative, every coloured row is differentiated, the derivative of a coloured row inherits
-// the derivative of its column, and the search is retried from the derivative of the row.
+// The matching works on highest derivatives only: a column with a derivative column is not a
+// candidate (its derivative is), a row with a derivative row is replaced by it. A free row after
+// a maximum matching lies in a structurally singular subset (its AUGMENTPATH colouring: fewer
+// highest columns than rows): every coloured column gets its derivative, every coloured row is
+// differentiated, and the derivative of the free row is searched again.
 //
-// Two additions keep it bounded and near-linear:
-// - Termination. Differentiation never adds new base variables, so if the rows cannot be matched
-//   even when a variable and all its derivatives count as one column, no number of
-//   differentiations helps (Pantelides' condition); that is checked first, with one maximum
-//   matching, and the over-determined part (Dulmage-Mendelsohn) is what fails. The per-row and
-//   total limits guard the rest (and a DAE of absurd index).
-// - Cost. The start is one maximum matching of all rows over the highest columns (Hopcroft-Karp),
-//   so an index-1 model never searches row by row; only the rows left free (those needing
-//   differentiation) run AUGMENTPATH, whose cost is what it reaches. The incidence is kept as a
-//   compressed graph that new rows are appended to (rows never change once made), so nothing is
-//   rebuilt per differentiation.
+// Rounds instead of one row at a time. Pantelides searches from one free row, differentiates,
+// repeats; here every round takes a maximum matching of the current highest system (Hopcroft-
+// Karp from its greedy start) and colours the rows reached by alternating paths from all free
+// rows at once: the over-determined part of the Dulmage-Mendelsohn decomposition, the same for
+// every maximum matching, and the union of the free rows' AUGMENTPATH colourings (no colouring
+// can change another: a path into a failed colouring never leaves it), each a minimally
+// structurally singular subset that every solution must differentiate. So the counts are
+// Pantelides' (checked against Pryce's offsets in the tests). The reason is cost: row by row,
+// the depth-first augment_from on a chain of coupled bodies in shuffled order measured n^1.3 (a
+// free column far down the chain for each row), and Hopcroft-Karp warm-started from Pantelides'
+// inherited pairs was worse (many short phases); a fresh matching per round is O(E) in practice,
+// and there are as many rounds as differentiation levels (3 for rigidly coupled inertias), so an
+// index-1 model costs one matching.
+//
+// Termination. Differentiation never adds base variables, so if the rows cannot be matched even
+// when a variable and all its derivatives count as one column, no number of differentiations
+// helps (Pantelides' condition); that is checked first, with one maximum matching, and the
+// over-determined part (Dulmage-Mendelsohn) is what fails. The per-row and total limits guard
+// the rest (and a DAE of absurd index).
 #include "lang/graph/pantelides.hpp"
 
 #include "lang/graph/dulmage_mendelsohn.hpp"
 #include "lang/graph/matching.hpp"
 
 #include <algorithm>
-#include <deque>
 #include <string>
 
 namespace lbrm::graph {
@@ -36,8 +43,8 @@ constexpr Index none = -1;
 
 std::size_t at(Index i) { return static_cast<std::size_t>(i); }
 
-// The state of the algorithm besides the IndexSystem itself: the growing incidence, the
-// column derivative links (cached, they are asked per edge) and the per-row counts.
+// The state of the algorithm besides the IndexSystem itself: the column derivative links
+// (cached, they are asked per edge), the per-row counts and the matching.
 class Pantelides {
 public:
     Pantelides(IndexSystem& system, const PantelidesLimits& limits)
@@ -47,83 +54,49 @@ public:
 
 private:
     bool structurally_solvable();
-    void sync_columns();
-    void append_row(Index r);
-    bool is_highest(Index c) const { return derivative_[at(c)] == none; }
-    bool differentiate(Index root, const std::vector<Index>& rows,
-                       const std::vector<Index>& columns, std::deque<Index>& pending);
+    Bipartite highest_system() const;
+    void colour(const Bipartite& h, std::vector<Index>& rows, std::vector<Index>& columns);
+    bool differentiate(const std::vector<Index>& rows, const std::vector<Index>& columns);
+    void sync_columns() {
+        for (Index c = static_cast<Index>(derivative_.size()); c < system_.columns(); ++c)
+            derivative_.push_back(system_.derivative_column(c));
+    }
     void fail(std::string why, std::vector<Index> rows) {
         result_.ok = false;
         result_.failure = std::move(why);
         std::sort(rows.begin(), rows.end());
         result_.failed_rows = std::move(rows);
     }
-    void match(Index r, Index c) {
-        m_.var_of[at(r)] = c;
-        m_.eq_of[at(c)] = r;
-        ++m_.size;
-    }
-    void unmatch_row(Index r) {
-        const Index c = m_.var_of[at(r)];
-        if (c == none) return;
-        m_.var_of[at(r)] = none;
-        m_.eq_of[at(c)] = none;
-        --m_.size;
-    }
 
     IndexSystem& system_;
     PantelidesLimits limits_;
     PantelidesResult result_;
-    Bipartite g_;                  // the incidence of all rows so far, appended to
-    Matching m_;                   // over highest columns for rows without derivative
-    std::vector<Index> derivative_;   // column -> der(column) or none (cache of the system's)
-    std::vector<Index> order_;        // row -> how often its original row was differentiated
-    std::vector<Index> last_row_;     // column -> last row appended that lists it (dedup)
+    Matching m_;                     // over highest columns, for rows without derivative
+    std::vector<Index> derivative_;  // column -> der(column) or none (cache of the system's)
+    std::vector<Index> order_;       // row -> how often its original row was differentiated
+    std::vector<char> row_mark_, column_mark_;  // scratch of colour()
 };
-
-// Appends row r of the system to g_ (duplicates dropped), growing the column side first.
-void Pantelides::append_row(Index r) {
-    sync_columns();
-    for (Index c : system_.row(r)) {
-        if (last_row_[at(c)] == r) continue;
-        last_row_[at(c)] = r;
-        g_.cols.push_back(c);
-    }
-    g_.start.push_back(static_cast<Index>(g_.cols.size()));
-    ++g_.rows;
-}
-
-// Brings the cached column data up to the system's column count. Derivative links of old
-// columns are refreshed by the callers that may have created them.
-void Pantelides::sync_columns() {
-    const Index n = system_.columns();
-    for (Index c = g_.columns; c < n; ++c) {
-        derivative_.push_back(system_.derivative_column(c));
-        last_row_.push_back(none);
-    }
-    g_.columns = n;
-    if (m_.eq_of.size() < at(n)) m_.eq_of.resize(at(n), none);
-}
 
 // Pantelides' condition: a matching of all rows exists when each variable and its derivatives
 // count as one column. Otherwise the over-determined rows are reported and nothing is changed.
 bool Pantelides::structurally_solvable() {
-    std::vector<Index> base(at(g_.columns));
-    for (Index c = 0; c < g_.columns; ++c) base[at(c)] = c;
+    const Index n = system_.columns();
+    std::vector<Index> base(at(n));
+    for (Index c = 0; c < n; ++c) base[at(c)] = c;
     // Derivative chains may be numbered in any order: follow each from its bottom.
-    std::vector<char> is_derivative(at(g_.columns), 0);
-    for (Index c = 0; c < g_.columns; ++c)
+    std::vector<char> is_derivative(at(n), 0);
+    for (Index c = 0; c < n; ++c)
         if (derivative_[at(c)] != none) is_derivative[at(derivative_[at(c)])] = 1;
-    for (Index c = 0; c < g_.columns; ++c) {
+    for (Index c = 0; c < n; ++c) {
         if (is_derivative[at(c)]) continue;
         for (Index d = derivative_[at(c)]; d != none; d = derivative_[at(d)]) base[at(d)] = c;
     }
-    std::vector<std::vector<Index>> rows(at(g_.rows));
-    for (Index r = 0; r < g_.rows; ++r)
-        for (Index c : g_.row(r)) rows[at(r)].push_back(base[at(c)]);
-    const Bipartite collapsed = Bipartite::from_rows(g_.columns, rows);
+    std::vector<std::vector<Index>> rows(at(system_.rows()));
+    for (Index r = 0; r < system_.rows(); ++r)
+        for (Index c : system_.row(r)) rows[at(r)].push_back(base[at(c)]);
+    const Bipartite collapsed = Bipartite::from_rows(n, rows);
     const Matching m = maximum_matching(collapsed);
-    if (m.size == g_.rows) return true;
+    if (m.size == system_.rows()) return true;
     const DulmageMendelsohn dm = dulmage_mendelsohn(collapsed, m);
     fail(std::to_string(dm.over_rows.size()) + " equations in " +
              std::to_string(dm.over_columns.size()) +
@@ -133,10 +106,55 @@ bool Pantelides::structurally_solvable() {
     return false;
 }
 
-// Differentiates the coloured set of a failed search from `root`. Returns false (with the
-// failure set) when a limit is reached or a row cannot be differentiated.
-bool Pantelides::differentiate(Index root, const std::vector<Index>& rows,
-                               const std::vector<Index>& columns, std::deque<Index>& pending) {
+// The system Pantelides matches: rows without derivative row, over columns without derivative
+// column (a differentiated row keeps its place, empty). Duplicates dropped.
+Bipartite Pantelides::highest_system() const {
+    Bipartite h;
+    h.rows = system_.rows();
+    h.columns = system_.columns();
+    h.start.reserve(at(h.rows) + 1);
+    std::vector<Index> last_row(at(h.columns), none);
+    for (Index r = 0; r < h.rows; ++r) {
+        if (result_.row_derivative[at(r)] == none)
+            for (Index c : system_.row(r)) {
+                if (derivative_[at(c)] != none || last_row[at(c)] == r) continue;
+                last_row[at(c)] = r;
+                h.cols.push_back(c);
+            }
+        h.start.push_back(static_cast<Index>(h.cols.size()));
+    }
+    return h;
+}
+
+// AUGMENTPATH's colouring from every free row at once: the rows and columns reached by
+// alternating paths (every column reached is matched, the matching being maximum).
+void Pantelides::colour(const Bipartite& h, std::vector<Index>& rows,
+                        std::vector<Index>& columns) {
+    rows.clear();
+    columns.clear();
+    row_mark_.assign(at(h.rows), 0);
+    column_mark_.assign(at(h.columns), 0);
+    for (Index r = 0; r < h.rows; ++r)
+        if (result_.row_derivative[at(r)] == none && m_.var_of[at(r)] == none) {
+            row_mark_[at(r)] = 1;
+            rows.push_back(r);
+        }
+    for (std::size_t head = 0; head < rows.size(); ++head)
+        for (Index c : h.row(rows[head])) {
+            if (column_mark_[at(c)]) continue;
+            column_mark_[at(c)] = 1;
+            columns.push_back(c);
+            const Index q = m_.eq_of[at(c)];
+            if (q != none && !row_mark_[at(q)]) {
+                row_mark_[at(q)] = 1;
+                rows.push_back(q);
+            }
+        }
+}
+
+// Differentiates a coloured set. Returns false (with the failure set) when a limit is reached
+// or a row cannot be differentiated.
+bool Pantelides::differentiate(const std::vector<Index>& rows, const std::vector<Index>& columns) {
     for (Index r : rows)
         if (order_[at(r)] + 1 > limits_.max_differentiations_per_row) {
             fail("equation " + std::to_string(r) + " would need more than " +
@@ -157,58 +175,33 @@ bool Pantelides::differentiate(Index root, const std::vector<Index>& rows,
         sync_columns();
         derivative_[at(c)] = d;
     }
-    const Index columns_before = g_.columns;
+    const Index columns_before = system_.columns();
     for (Index r : rows) {
         const Index rn = system_.differentiate_row(r);
         if (rn < 0) {
             fail("equation " + std::to_string(r) + " cannot be differentiated", rows);
             return false;
         }
-        if (rn != g_.rows) {  // the IndexSystem contract: new rows are numbered in sequence
+        if (rn != static_cast<Index>(result_.row_derivative.size())) {
+            // the IndexSystem contract: new rows are numbered in sequence
             fail("equation " + std::to_string(r) + ": its derivative got row " +
-                     std::to_string(rn) + ", expected " + std::to_string(g_.rows),
+                     std::to_string(rn) + ", expected " +
+                     std::to_string(result_.row_derivative.size()),
                  rows);
             return false;
         }
-        append_row(rn);
         result_.row_derivative.push_back(none);
         result_.row_origin.push_back(r);
         result_.row_derivative[at(r)] = rn;
         order_.push_back(order_[at(r)] + 1);
-        m_.var_of.push_back(none);
         ++result_.differentiations;
-        // Symbolic differentiation may create der(c) for a column c outside the coloured set
-        // (the structural argument says it cannot, but the system decides): refresh the links
-        // of the row's columns so that such a c stops counting as a highest derivative.
-        if (g_.columns != columns_before)
-            for (Index c : system_.row(r)) derivative_[at(c)] = system_.derivative_column(c);
     }
-    if (g_.columns != columns_before) {
-        // Any column that got a derivative must not stay matched to a row still in the search.
-        for (Index c = 0; c < columns_before; ++c) {
-            derivative_[at(c)] = system_.derivative_column(c);
-            const Index q = m_.eq_of[at(c)];
-            if (derivative_[at(c)] != none && q != none && result_.row_derivative[at(q)] == none) {
-                unmatch_row(q);
-                pending.push_back(q);
-            }
-        }
-    }
-    // The derivative of a coloured row takes the derivative of the column it was matched to, if
-    // the differentiated row contains it (a derivative may drop a column, e.g. of floor(x)).
-    for (Index c : columns) {
-        const Index l = m_.eq_of[at(c)];
-        if (l == none) continue;
-        unmatch_row(l);
-        const Index ln = result_.row_derivative[at(l)];
-        const Index d = derivative_[at(c)];
-        const auto cs = g_.row(ln);
-        if (m_.eq_of[at(d)] == none && std::find(cs.begin(), cs.end(), d) != cs.end())
-            match(ln, d);
-        else
-            pending.push_back(ln);
-    }
-    unmatch_row(root);
+    sync_columns();
+    // Symbolic differentiation may create der(c) for a column outside the coloured set (the
+    // structural argument says it cannot, but the system decides): such a c stops being a
+    // highest derivative, and the next round's matching no longer offers it.
+    if (system_.columns() != columns_before)
+        for (Index c = 0; c < columns_before; ++c) derivative_[at(c)] = system_.derivative_column(c);
     return true;
 }
 
@@ -217,46 +210,22 @@ PantelidesResult Pantelides::run() {
     result_.row_derivative.assign(at(n), none);
     result_.row_origin.assign(at(n), none);
     order_.assign(at(n), 0);
-    m_.var_of.assign(at(n), none);
-    for (Index r = 0; r < n; ++r) append_row(r);
-    if (!structurally_solvable()) {
-        result_.matching = std::move(m_);
-        return result_;
-    }
-
-    // Every row that a maximum matching over the highest columns leaves free needs a search.
-    m_ = maximum_matching(g_, nullptr, nullptr, [&](Index c) { return is_highest(c); });
-    std::deque<Index> pending;
-    for (Index r = 0; r < n; ++r)
-        if (m_.var_of[at(r)] == none) pending.push_back(r);
-
-    const auto allowed = [&](Index c) { return is_highest(c); };
+    sync_columns();
+    bool ok = structurally_solvable();
     std::vector<Index> coloured_rows, coloured_columns;
-    while (!pending.empty()) {
-        Index row = pending.front();
-        pending.pop_front();
-        while (result_.row_derivative[at(row)] == none && m_.var_of[at(row)] == none) {
-            if (augment_from(g_, m_, row, allowed, &coloured_rows, &coloured_columns)) break;
-            if (!differentiate(row, coloured_rows, coloured_columns, pending)) {
-                result_.matching = std::move(m_);
-                return result_;
-            }
-            row = result_.row_derivative[at(row)];
+    while (ok) {
+        const Bipartite h = highest_system();
+        m_ = maximum_matching(h);
+        colour(h, coloured_rows, coloured_columns);
+        if (coloured_rows.empty()) {
+            result_.ok = true;
+            break;
         }
+        ok = differentiate(coloured_rows, coloured_columns);
     }
-
-    // The result matches each row without derivative to a highest column; differentiated rows
-    // and the columns that got derivatives keep no pair (they are reached through the chains).
-    for (Index r = 0; r < g_.rows; ++r)
-        if (result_.row_derivative[at(r)] != none) unmatch_row(r);
-    result_.ok = true;
-    for (Index r = 0; r < g_.rows; ++r)
-        if (result_.row_derivative[at(r)] == none && m_.var_of[at(r)] == none) {
-            // Cannot happen after the solvability check; kept as a guard, never as a loop.
-            result_.ok = false;
-            result_.failure = "equation " + std::to_string(r) + " left unmatched";
-            result_.failed_rows.push_back(r);
-        }
+    // sized to the system as it is now (a failed round's matching predates its new rows)
+    m_.var_of.resize(at(system_.rows()), none);
+    m_.eq_of.resize(at(system_.columns()), none);
     result_.matching = std::move(m_);
     return result_;
 }

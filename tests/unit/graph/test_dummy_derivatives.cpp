@@ -368,10 +368,14 @@ TEST_CASE("dummy derivatives: a chain of coupled inertias (timings printed)") {
             DummyDerivativeInput in;
             in.system = &s;
             in.pantelides = &p;
+            // Default priorities: the last inertia keeps the states (ties by column).
+            const auto plain = select_dummy_derivatives(in);
+            const auto t2 = clock::now();
+            REQUIRE(plain.ok);
+            CHECK(plain.state_columns == Columns{phi.back(), w.back()});
             in.priority.assign(at(s.columns()), StatePriority::Default);
             in.priority[at(phi[0])] = in.priority[at(w[0])] = StatePriority::Prefer;
             const auto ch = select_dummy_derivatives(in);
-            const auto t2 = clock::now();
             REQUIRE(ch.ok);
             CHECK(ch.state_columns == Columns{phi[0], w[0]});
             CHECK(structurally_index1(s, ch));

@@ -179,10 +179,10 @@ TEST_CASE("pantelides: a row that cannot be differentiated stops it with the sin
     CHECK(p.failure.find("cannot be differentiated") != std::string::npos);
 }
 
-TEST_CASE("pantelides: a derivative row without the inherited column is searched again") {
+TEST_CASE("pantelides: a derivative row that drops the derivative of its column") {
     // x = 0, der(x) = v, der(v) = -u: the constraint is differentiated twice and der(x) = v
     // once; here the derivative of der(x) = v lacks der(der(x)) (as if it were
-    // v = floor(der(x))), so it cannot inherit der(der(x)) and is matched by a new search.
+    // v = floor(der(x))), so it takes der(v) and der(v) = -u takes u.
     StructuralSystem s;
     const auto x = s.add_column(), v = s.add_column(), u = s.add_column();
     const auto k = s.add_row({s.der(x), v});
@@ -312,6 +312,44 @@ TEST_CASE("pantelides: scale (timings printed)") {
         }
         std::printf("pantelides: time per coupling, 10x larger chain: x%.2f\n",
                     per_coupling[1] / per_coupling[0]);
+    }
+    SUBCASE("rigidly coupled inertias in shuffled order (index 3)") {
+        // Row by row, AUGMENTPATH walked far along such a chain for every coupling; the rounds
+        // must stay near-linear in any equation order.
+        double per_inertia[2] = {0, 0};
+        const std::int32_t sizes[2] = {10'000, 80'000};
+        for (int k = 0; k < 2; ++k) {
+            const std::int32_t n = sizes[k];
+            StructuralSystem s;
+            std::vector<std::int32_t> phi, w, t;
+            for (std::int32_t i = 0; i < n; ++i) {
+                phi.push_back(s.add_column());
+                w.push_back(s.add_column());
+            }
+            for (std::int32_t i = 0; i + 1 < n; ++i) t.push_back(s.add_column());
+            std::vector<std::vector<std::int32_t>> rows;
+            for (std::int32_t i = 0; i < n; ++i) {
+                rows.push_back({s.der(phi[at(i)]), w[at(i)]});
+                std::vector<std::int32_t> d{s.der(w[at(i)])};
+                if (i > 0) d.push_back(t[at(i - 1)]);
+                if (i + 1 < n) d.push_back(t[at(i)]);
+                rows.push_back(d);
+            }
+            for (std::int32_t i = 0; i + 1 < n; ++i) rows.push_back({phi[at(i)], phi[at(i + 1)]});
+            std::mt19937 rng(3);
+            std::shuffle(rows.begin(), rows.end(), rng);
+            for (auto& r : rows) std::shuffle(r.begin(), r.end(), rng);
+            for (auto& r : rows) s.add_row(r);
+            const auto t0 = clock::now();
+            const auto p = pantelides(s);
+            const double sec = seconds_since(t0);
+            check_result(s, p);
+            CHECK(p.differentiations == 3 * n - 2);
+            per_inertia[k] = sec / n;
+            std::printf("pantelides: %d shuffled coupled inertias in %.1f ms\n", n, 1e3 * sec);
+        }
+        std::printf("pantelides: time per inertia, 8x larger shuffled chain: x%.2f\n",
+                    per_inertia[1] / per_inertia[0]);
     }
 }
 
