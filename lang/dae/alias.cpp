@@ -142,6 +142,9 @@ private:
     /// The node of replacement_[s], built on first use (only where the symbol still occurs).
     NodeId replacement_node(std::int32_t s);
     void merge_attributes(const std::vector<Alias>& aliases);
+    /// The symbols of `root`, also those under pre() (which substitution replaces too), each
+    /// once; visited marks are stamps, so a call costs the size of `root` only.
+    void symbols_of(NodeId root, std::vector<std::int32_t>& out);
     void final_aliases(std::vector<Alias>& out);
 
     EquationSystem& sys_;
@@ -160,6 +163,9 @@ private:
     };
     std::vector<Replacement> replacement_;  // by symbol, this round
     std::vector<std::vector<std::int32_t>> incidence_; // by symbol: equations (may repeat)
+    std::vector<std::uint32_t> node_stamp_, symbol_stamp_;
+    std::uint32_t walk_ = 0;
+    std::vector<NodeId> stack_;
 };
 
 void AliasEliminator::ensure_nodes() {
@@ -329,6 +335,31 @@ NodeId AliasEliminator::replacement_node(std::int32_t s) {
     return r.node;
 }
 
+void AliasEliminator::symbols_of(NodeId root, std::vector<std::int32_t>& out) {
+    const symbolic::Dag& dag = sys_.dag;
+    if (node_stamp_.size() < dag.size()) node_stamp_.resize(dag.size() + dag.size() / 2, 0);
+    if (symbol_stamp_.size() < sys_.symbols.size()) symbol_stamp_.resize(sys_.symbols.size(), 0);
+    ++walk_;
+    stack_.assign(1, root);
+    while (!stack_.empty()) {
+        const NodeId id = stack_.back();
+        stack_.pop_back();
+        if (node_stamp_[id] == walk_) continue;
+        node_stamp_[id] = walk_;
+        const symbolic::Node& n = dag.node(id);
+        if (n.kind == Kind::Symbol) {
+            const auto k = static_cast<std::size_t>(n.symbol);
+            if (k < symbol_stamp_.size() && symbol_stamp_[k] != walk_) {
+                symbol_stamp_[k] = walk_;
+                out.push_back(n.symbol);
+            }
+            continue;
+        }
+        for (NodeId c : dag.children(id))
+            if (node_stamp_[c] != walk_) stack_.push_back(c);
+    }
+}
+
 AliasResult AliasEliminator::run() {
     AliasResult result;
     pinned_.assign(sys_.symbols.size(), 0);
@@ -345,7 +376,7 @@ AliasResult AliasEliminator::run() {
     std::vector<std::int32_t> syms;
     for (std::size_t e = 0; e < eqs.size(); ++e) {
         syms.clear();
-        symbolic::collect_symbols(sys_.dag, eqs[e].residual, syms);
+        symbols_of(eqs[e].residual, syms);
         for (auto s : syms) incidence_[static_cast<std::size_t>(s)].push_back(static_cast<std::int32_t>(e));
     }
 
@@ -387,7 +418,7 @@ AliasResult AliasEliminator::run() {
                 queue.push_back(e);
                 // the representatives now occur in it
                 syms.clear();
-                symbolic::collect_symbols(sys_.dag, before, syms);
+                symbols_of(before, syms);
                 for (std::int32_t t : syms) {
                     const Replacement& r = replacement_[static_cast<std::size_t>(t)];
                     const std::int32_t rep = r.set ? r.rep : -1;
@@ -480,7 +511,8 @@ void AliasEliminator::merge_attributes(const std::vector<Alias>& aliases) {
         bool start_fixed = false;
         bool used = false;
     };
-    std::vector<Merge> by_rep(sys_.symbols.size());
+    std::vector<std::int32_t> slot(sys_.symbols.size(), -1);  // representative -> merges
+    std::vector<Merge> merges;
     for (const Alias& a : aliases) {
         const Symbol& xs = sys_.symbols[static_cast<std::size_t>(a.symbol)];
         const double o = a.value;
@@ -499,7 +531,11 @@ void AliasEliminator::merge_attributes(const std::vector<Alias>& aliases) {
             continue;
         }
         const auto rep = static_cast<std::size_t>(a.representative);
-        Merge& m = by_rep[rep];
+        if (slot[rep] < 0) {
+            slot[rep] = static_cast<std::int32_t>(merges.size());
+            merges.emplace_back();
+        }
+        Merge& m = merges[static_cast<std::size_t>(slot[rep])];
         if (!m.used) {
             m.used = true;
             m.merged = sys_.symbols[rep];
@@ -563,12 +599,13 @@ void AliasEliminator::merge_attributes(const std::vector<Alias>& aliases) {
         }
         merged.state_select = std::max(merged.state_select, xs.state_select);
     }
-    for (std::size_t r = 0; r < by_rep.size(); ++r) {
-        if (!by_rep[r].used) continue;
+    for (std::size_t r = 0; r < slot.size(); ++r) {
+        if (slot[r] < 0) continue;
+        const Merge& mr = merges[static_cast<std::size_t>(slot[r])];
         Symbol& s = sys_.symbols[r];
-        const Symbol& m = by_rep[r].merged;
+        const Symbol& m = mr.merged;
         s.start = m.start;
-        s.fixed = by_rep[r].start_fixed;
+        s.fixed = mr.start_fixed;
         s.nominal = m.nominal;
         s.min = m.min;
         s.max = m.max;

@@ -92,11 +92,17 @@ void check_invariant(const Eliminated& e, int trials = 3) {
             CHECK_MESSAGE(!aliased[static_cast<std::size_t>(a.representative)],
                           name_of(e, a.symbol) << " -> " << name_of(e, a.representative)
                                                << " is itself an alias");
+    // every symbol of root, those under pre() too
     auto refers_to_alias = [&](symbolic::NodeId root) {
-        std::vector<std::int32_t> syms;
-        symbolic::collect_symbols(sys.dag, root, syms);
-        for (auto s : syms)
-            if (aliased[static_cast<std::size_t>(s)]) return true;
+        std::vector<symbolic::NodeId> stack{root};
+        while (!stack.empty()) {
+            auto id = stack.back();
+            stack.pop_back();
+            const auto& node = sys.dag.node(id);
+            if (node.kind == symbolic::Kind::Symbol && aliased[static_cast<std::size_t>(node.symbol)])
+                return true;
+            for (auto c : sys.dag.children(id)) stack.push_back(c);
+        }
         return false;
     };
     for (const auto& eq : sys.equations) CHECK(!refers_to_alias(eq.residual));
@@ -252,10 +258,11 @@ end M;
     const auto x3 = symbol(*e.sys, "x3");
     const std::pair<const char*, double> expected[] = {
         {"x1", 1}, {"x2", -1}, {"x4", -1}, {"x5", -1}, {"x6", 1}};
-    for (const auto& [n, sign] : expected) {
+    for (const auto& entry : expected) {
+        const char* n = entry.first;
         auto r = relation(e, n);
         CHECK_MESSAGE(r.representative == x3, n);
-        CHECK_MESSAGE(r.sign == sign, n);
+        CHECK_MESSAGE(r.sign == entry.second, n);
         CHECK(r.offset == 0.0);
     }
     REQUIRE(e.sys->equations.size() == 1);  // der(x3) = -x3
@@ -280,10 +287,11 @@ end M;
     REQUIRE(e.sys);
     check_invariant(e);
     const std::pair<const char*, double> constants[] = {{"a", 3}, {"b", 3}, {"c", 5}, {"d", -5}};
-    for (const auto& [n, value] : constants) {
+    for (const auto& entry : constants) {
+        const char* n = entry.first;
         auto r = relation(e, n);
         CHECK_MESSAGE(r.representative == -1, n);
-        CHECK_MESSAGE(r.offset == value, n);
+        CHECK_MESSAGE(r.offset == entry.second, n);
     }
     // f, g, h: one class; the shortest-name tie goes to the first symbol, f
     auto f = symbol(*e.sys, "f");
@@ -488,7 +496,7 @@ TEST_CASE("variables assigned in when-clauses are never eliminated") {
     auto e = eliminate(R"(
 model M
   Integer n(start = 0);
-  Integer m;
+  Integer m, k;
   Real x;
 equation
   x = time;
@@ -496,6 +504,7 @@ equation
     n = pre(n) + 1;
   end when;
   m = n;
+  k = 2 * pre(m) + n;
 end M;
 )",
                        "M");

@@ -8,6 +8,7 @@
 
 #include <doctest/doctest.h>
 
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -573,4 +574,39 @@ end M;
     CHECK(r.flattened);
     CHECK(!r.sys);
     CHECK(has(r.diags, "[R006]"));
+}
+
+TEST_CASE("scale: lowering a generated model of 10,000 equations (timing as a message)") {
+    auto t0 = std::chrono::steady_clock::now();
+    syntax::SourceManager sources;
+    syntax::Diagnostics diags(sources);
+    library::Library lib(sources, diags);
+    lib.add_embedded("test.lbr", R"(
+model M
+  parameter Integer n = 10000;
+  parameter Real k[n] = fill(2, n);
+  Real x[n];
+equation
+  x[1] = sin(time);
+  for i in 2:n loop
+    x[i] = k[i] * x[i - 1] + der(x[i - 1]);
+  end for;
+end M;
+)");
+    auto m = flatten::flatten_class(lib, "M", diags);
+    INFO([&] {
+        std::ostringstream d;
+        diags.render(d);
+        return d.str();
+    }());
+    REQUIRE(m);
+    auto t1 = std::chrono::steady_clock::now();
+    auto sys = dae::lower(std::move(*m), diags);
+    auto t2 = std::chrono::steady_clock::now();
+    REQUIRE(sys);
+    MESSAGE("flatten " << std::chrono::duration<double>(t1 - t0).count() << " s, lower "
+                       << std::chrono::duration<double>(t2 - t1).count() << " s for "
+                       << sys->equations.size() << " equations");
+    CHECK(sys->equations.size() == 10000);
+    CHECK(sys->symbols.size() == 10000 + 9999);  // x[i] and der(x[1..n-1])
 }
