@@ -54,6 +54,53 @@ private:
     std::unordered_map<NodeId, std::size_t> many_;
 };
 
+// A term of a sum as coefficient * base (the coefficient is a Mul's leading finite constant).
+std::pair<double, NodeId> split_term(Dag& d, NodeId t) {
+    const Node n = d.node(t);
+    if (n.kind != Kind::Mul || n.count < 2) return {1, t};
+    auto ch = d.children(t);
+    const auto lead = d.constant_value(ch[0]);
+    if (!lead || !std::isfinite(*lead) || d.is_constant(ch[1])) return {1, t};
+    if (n.count == 2) return {*lead, ch[1]};
+    const std::vector<NodeId> rest(ch.begin() + 1, ch.end());
+    return {*lead, d.mul(rest)};
+}
+
+// A sum as content * primitive sum, the content being the coefficient of the term with the
+// smallest base id (so the primitive sum has that term with coefficient 1, a choice that does
+// not change under scaling). nullopt when the sum is primitive already, or when dividing some
+// coefficient by the content would round (then the sum stays as it is).
+std::optional<std::pair<double, NodeId>> content_of(Dag& d, NodeId sum) {
+    auto ch = d.children(sum);
+    const std::vector<NodeId> terms(ch.begin(), ch.end());
+    std::vector<std::pair<double, NodeId>> split;
+    split.reserve(terms.size());
+    double content = 1;
+    NodeId smallest = kNoNode;
+    for (NodeId t : terms) {
+        if (auto v = d.constant_value(t)) {
+            split.emplace_back(*v, kNoNode);
+            continue;
+        }
+        split.push_back(split_term(d, t));
+        if (split.back().second < smallest) {
+            smallest = split.back().second;
+            content = split.back().first;
+        }
+    }
+    if (content == 1 || content == 0 || smallest == kNoNode) return std::nullopt;
+    std::vector<NodeId> scaled;
+    scaled.reserve(split.size());
+    for (auto [c, base] : split) {
+        const double q = c / content;
+        if (!std::isfinite(q) || q * content != c) return std::nullopt;
+        scaled.push_back(base == kNoNode ? d.constant(q)
+                         : q == 1        ? base
+                                         : d.mul(d.constant(q), base));
+    }
+    return std::pair{content, d.add(scaled)};
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -317,15 +364,18 @@ NodeId Dag::mul(std::span<const NodeId> factors) {
 // The product of work[i].first ^ work[i].second (integer exponents). A worklist, not recursion:
 // products nest through powers ((x*y)^2 is x^2*y^2) as deep as the input does.
 NodeId Dag::mul_powers(std::vector<std::pair<NodeId, double>> work) {
+    // base ^ (exponent + sum of symbolic): x^y * x is x^(y + 1), x^y / x^y is 1.
     struct Power {
         NodeId base;
         double exponent;
+        std::vector<NodeId> symbolic;
     };
     std::vector<std::pair<double, double>> constants;  // value ^ exponent
     std::vector<Power> powers;
     BaseIndex power_of_base;
     for (;;) {
         while (!work.empty()) {
+            // k is always an integer here, so (b^e)^k = b^(e*k) holds for every e.
             auto [f, k] = work.back();
             work.pop_back();
             const Node n = nodes_[f];
@@ -340,12 +390,16 @@ NodeId Dag::mul_powers(std::vector<std::pair<NodeId, double>> work) {
             }
             NodeId base = f;
             double exponent = k;
-            if (n.kind == Kind::Pow && nodes_[child_table_[n.first + 1]].kind == Kind::Const) {
-                const double e = nodes_[child_table_[n.first + 1]].value * k;
+            NodeId symbolic = kNoNode;
+            if (n.kind == Kind::Pow) {
                 const NodeId b = child_table_[n.first];
-                if (std::isfinite(e)) {
-                    // (b^e)^k = b^(e*k) for integer k; a product base distributes when e*k is an
-                    // integer (x^0.5 * x^0.5 ... merged later may also become integer).
+                const NodeId e_node = child_table_[n.first + 1];
+                if (nodes_[e_node].kind != Kind::Const) {
+                    base = b;
+                    exponent = 0;
+                    symbolic = k == 1 ? e_node : mul(constant(k), e_node);
+                } else if (const double e = nodes_[e_node].value * k; std::isfinite(e)) {
+                    // A product base distributes when e*k is an integer.
                     if (nodes_[b].kind == Kind::Mul && is_integer(e)) {
                         work.emplace_back(b, e);
                         continue;
@@ -359,18 +413,32 @@ NodeId Dag::mul_powers(std::vector<std::pair<NodeId, double>> work) {
                 }
             }
             auto [slot, inserted] = power_of_base.find_or_add(base, powers.size());
-            if (inserted)
-                powers.push_back({base, exponent});
-            else
+            if (inserted) {
+                powers.push_back({base, exponent, {}});
+                if (symbolic != kNoNode) powers.back().symbolic.push_back(symbolic);
+            } else {
                 powers[*slot].exponent += exponent;
+                if (symbolic != kNoNode) powers[*slot].symbolic.push_back(symbolic);
+            }
         }
-        // A product base whose merged exponent became an integer distributes: go round again.
+        // Go round again for: a product base whose merged exponent became an integer
+        // (distributes), and a sum base with an integer exponent and a content, c*(x + 2y)
+        // for 3x + 6y, so that products of sums do not depend on where a coefficient went.
         bool again = false;
         for (Power& p : powers) {
-            if (p.exponent != 0 && nodes_[p.base].kind == Kind::Mul && is_integer(p.exponent)) {
+            if (p.exponent == 0 || !p.symbolic.empty() || !is_integer(p.exponent)) continue;
+            const Kind kind = nodes_[p.base].kind;
+            if (kind == Kind::Mul) {
                 work.emplace_back(p.base, p.exponent);
                 p.exponent = 0;
                 again = true;
+            } else if (kind == Kind::Add) {
+                if (auto content = content_of(*this, p.base)) {
+                    work.emplace_back(constant(content->first), p.exponent);
+                    work.emplace_back(content->second, p.exponent);
+                    p.exponent = 0;
+                    again = true;
+                }
             }
         }
         if (!again) break;
@@ -412,9 +480,19 @@ NodeId Dag::mul_powers(std::vector<std::pair<NodeId, double>> work) {
     std::vector<NodeId> result;
     result.reserve(powers.size() + unfolded_powers.size());
     result.insert(result.end(), unfolded_powers.begin(), unfolded_powers.end());
-    for (const Power& p : powers) {
-        if (p.exponent == 0) continue;  // x / x
-        const NodeId f = p.exponent == 1 ? p.base : pow(p.base, constant(p.exponent));
+    for (Power& p : powers) {
+        NodeId f;
+        if (p.symbolic.empty()) {
+            if (p.exponent == 0) continue;  // x / x
+            // Canonical as it stands (pow() would route sum and product bases back here).
+            Node pw;
+            pw.kind = Kind::Pow;
+            const NodeId c[2] = {p.base, constant(p.exponent)};
+            f = p.exponent == 1 ? p.base : intern(pw, c);
+        } else {
+            if (p.exponent != 0) p.symbolic.push_back(constant(p.exponent));
+            f = pow(p.base, add(p.symbolic));  // a sum exponent 0 gives 1, folded below
+        }
         const Node& fn_node = nodes_[f];
         if (fn_node.kind == Kind::Const && std::isfinite(coefficient * fn_node.value))
             coefficient *= fn_node.value;  // e.g. 1^y
@@ -422,13 +500,13 @@ NodeId Dag::mul_powers(std::vector<std::pair<NodeId, double>> work) {
             result.push_back(f);
     }
     std::sort(result.begin(), result.end());
-    // Two bases may power to one factor ((z^w)^2 and z^(2w)): merge those by another round.
+    // Two bases may power to one factor: merge those by another round.
     if (std::adjacent_find(result.begin(), result.end()) != result.end()) {
         std::vector<std::pair<NodeId, double>> again;
         for (NodeId f : result) again.emplace_back(f, 1.0);
         for (NodeId c : kept_constants) again.emplace_back(c, 1.0);
         again.emplace_back(constant(coefficient), 1.0);
-        return mul_powers(std::move(again));  // merges duplicates, so recurses at most once
+        return mul_powers(std::move(again));  // merges the duplicates: recurses at most once
     }
     if (coefficient == 0) return zero_;
     // c * (a + b) distributes, so that sums cancel term by term: (a + b) - (a + b) = 0.
@@ -471,7 +549,7 @@ NodeId Dag::pow(NodeId base, NodeId exponent) {
             break;
         }
         if (!is_integer(*e)) break;
-        if (b.kind == Kind::Mul) return mul_powers({{base, *e}});
+        if (b.kind == Kind::Mul || b.kind == Kind::Add) return mul_powers({{base, *e}});
         if (b.kind != Kind::Pow) break;
         const NodeId inner_base = child_table_[b.first];
         const NodeId inner_exponent = child_table_[b.first + 1];
