@@ -11,9 +11,18 @@
 //   dropped; a sum of one term is that term; the empty sum is 0.
 // - Products are n-ary `Mul` nodes: nested products flattened, constants folded into one
 //   coefficient (first child, omitted if 1; a 0 coefficient gives 0), equal bases merged by
-//   adding constant exponents (`x * x^2` -> `x^3`, `x / x` -> 1); a product of one factor is it.
+//   adding exponents, constant or symbolic (`x * x^2` -> `x^3`, `x / x` -> 1, `x^y * x` ->
+//   `x^(y + 1)`); a product of one factor is it.
+// - A coefficient times one sum is distributed (`2*(x + y)` -> `2*x + 2*y`, so that `s - s` is 0
+//   for a sum s); a sum that is one factor among others gives up its content (`z*(3*x + 6*y)` ->
+//   `3*z*(x + 2*y)`: the term with the smallest base id gets coefficient 1) when the division
+//   is exact, so that products are associative with sums inside. Sums are never expanded
+//   (`(x + y)*(x - y)` stays a product).
+// - Integer powers distribute over products and take the content out of sums: `(2*x*y)^2` ->
+//   `4*x^2*y^2`; non-integer powers do not (`(x*y)^0.5` stays: x, y may be negative).
 // - `a - b` is `a + (-1)*b`, `-a` is `(-1)*a`, `a / b` is `a * b^-1`, `a / c` for a constant c is
-//   `(1/c) * a`.
+//   `(1/c) * a`. Building an n-term sum pairwise with add(a, b) copies the sum each time
+//   (quadratic); build it with one add(span) call.
 // - Children of Add and Mul, other than the leading constant, are ordered by NodeId, a total
 //   order fixed by construction order, so results are deterministic for a deterministic input.
 // - `Pow`: `x^0` -> 1, `x^1` -> x, constants folded, `(x^a)^b` -> `x^(a*b)` for integer b.
@@ -21,6 +30,9 @@
 //   `if c then a else a` -> a; `not not b` -> b.
 // Folding never raises: a constant result that is not finite (`log(0)`, `1/0`) is not folded,
 // the node is kept, so the error happens at run time where it can name time and equation.
+// Constants are compared by value: -0 is 0, all NaNs are one. Floating-point coefficients make
+// some identities hold only to rounding (`c*c^2` and `c^3` may differ in the last bit).
+// Interning is O(children) amortized: an open-addressing table, no allocation per node.
 #pragma once
 
 #include <cstdint>
