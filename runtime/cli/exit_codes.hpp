@@ -8,6 +8,7 @@ enum ExitCode : int {
     exit_usage = 64,     ///< EX_USAGE: bad command line (unknown command or option, missing FILE)
     exit_model = 65,     ///< EX_DATAERR: the model or its files have errors
     exit_internal = 70,  ///< EX_SOFTWARE: run-time or internal error (out of memory, a bug)
+    exit_io = 74,        ///< EX_IOERR: an output file cannot be written
 };
 
 }  // namespace lbrm::cli

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <ostream>
 
 namespace lbrm::cli {
@@ -36,13 +37,34 @@ std::optional<flat::FlatModel> ModelSession::flatten() {
     return model;
 }
 
+std::optional<dae::Dae> ModelSession::reduce(flat::FlatModel model) {
+    std::optional<dae::Dae> result = dae::reduce(std::move(model), diags_);
+    Clock::time_point now = Clock::now();
+    if (result) {  // the passes' own times, then the rest (printing excluded) as "reduce"
+        double passes = 0;
+        for (const dae::PassReport& p : result->passes) {
+            std::string name = "reduce." + p.name;  // one word, so scripts can split the line
+            std::replace(name.begin(), name.end(), ' ', '_');
+            phase_seconds_.emplace_back(std::move(name), p.seconds);
+            passes += p.seconds;
+        }
+        double all = std::chrono::duration<double>(now - last_).count();
+        phase_seconds_.emplace_back("reduce.other", std::max(0.0, all - passes));
+    } else {
+        phase_seconds_.emplace_back("reduce", std::chrono::duration<double>(now - last_).count());
+    }
+    last_ = now;
+    if (diags_.has_errors()) return std::nullopt;
+    return result;
+}
+
 int ModelSession::finish(bool ok) {
     diags_.render(ctx_.err);
     if (timings_) {
         double total = std::chrono::duration<double>(Clock::now() - start_).count();
         for (const auto& [name, seconds] : phase_seconds_)
-            ctx_.err << fmt::format("time {:<12} {:10.6f} s\n", name, seconds);
-        ctx_.err << fmt::format("time {:<12} {:10.6f} s\n", "total", total);
+            ctx_.err << fmt::format("time {:<24} {:10.6f} s\n", name, seconds);
+        ctx_.err << fmt::format("time {:<24} {:10.6f} s\n", "total", total);
     }
     return ok && !diags_.has_errors() ? exit_ok : exit_model;
 }

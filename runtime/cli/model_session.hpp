@@ -1,8 +1,9 @@
 // One run of a model command: the sources, diagnostics and library it owns, the phase timings,
 // and the steps every model command starts with (read and parse the file, choose the class,
-// flatten). check_command.cpp and flatten_command.cpp differ only in what they print.
+// flatten, reduce). check_command.cpp and flatten_command.cpp differ only in what they print.
 #pragma once
 
+#include "lang/dae/reduce.hpp"
 #include "lang/flatten/flatten.hpp"
 #include "lang/library/library.hpp"
 #include "lang/syntax/diagnostics.hpp"
@@ -24,6 +25,9 @@ public:
     /// Reads the file and flattens the chosen class; nullopt after an error (already rendered
     /// by finish()).
     std::optional<flat::FlatModel> flatten();
+    /// Symbolic reduction of a flattened model; each pass's time goes into the timings as
+    /// `reduce.<pass>`. nullopt after an error.
+    std::optional<dae::Dae> reduce(flat::FlatModel model);
     /// Prints the diagnostics and (with --timings) the phase times; returns the exit code for
     /// `ok` (65 if any error was reported).
     int finish(bool ok);
