@@ -273,6 +273,9 @@ flat::ExprPtr Flattener::apply_subscripts(flat::ExprPtr base, Instance* node,
                                 node->path(), subs.size(), node->dims.size()));
         return nullptr;
     }
+    // A function-local array is not scalarized: the function body keeps array values, and the
+    // model-level scalarizer cannot type Local nodes.
+    if (base->kind == flat::ExprKind::Local) return expr::index(base, std::move(fsubs), span);
     if (all_int) {
         if (node && node->kind == InstKind::Scalar) {
             for (std::size_t k = 0; k < ints.size(); ++k) {
