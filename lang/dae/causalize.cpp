@@ -1,8 +1,8 @@
 // Causalization: a square system -> blocks evaluated one after the other (dae.hpp).
 //
 // A perfect matching (Hopcroft-Karp) and Tarjan's BLT give the blocks. A scalar block is an
-// explicit assignment when the equation is linear in its variable (symbolic::solve_for); a loop
-// is torn (Cellier's heuristic, graph::tear) with the incidences that can be solved explicitly
+// explicit assignment when the equation is linear in its variable (-rest / coefficient of its
+// linear form, as symbolic::solve_for; linear forms are memoized across systems); a loop is torn (Cellier's heuristic, graph::tear) with the incidences that can be solved explicitly
 // (solvability Constant or Parameter: the coefficient cannot vanish at run time) as the allowed
 // assignments. The torn loop is Linear when its residuals are affine in the tearing variables
 // (the total derivatives through the loop's assignments are free of the loop's unknowns): the
@@ -35,9 +35,10 @@ bool is_explicitly_solvable(symbolic::Solvability s) {
 
 class Causalizer {
 public:
-    Causalizer(EquationSystem& sys, ReductionRules& rules, const CausalSystem& system,
-               std::int32_t max_tearing_block, syntax::Diagnostics& diags, CausalStats& stats)
-        : sys_(sys), rules_(rules), cs_(system), max_tearing_(max_tearing_block), diags_(diags),
+    Causalizer(EquationSystem& sys, ReductionRules& rules, LinearForms& forms,
+               const CausalSystem& system, std::int32_t max_tearing_block,
+               syntax::Diagnostics& diags, CausalStats& stats)
+        : sys_(sys), rules_(rules), forms_(forms), cs_(system), max_tearing_(max_tearing_block), diags_(diags),
           stats_(stats) {
         unknown_.assign(sys.symbols.size(), 0);
         mark_.assign(sys.symbols.size(), 0);
@@ -136,17 +137,15 @@ private:
         Block block;
         const std::int32_t s = symbol(c);
         block.symbols = {s};
+        // One linear form decides both: explicit when linear in s with a coefficient that is not
+        // the constant 0. A coefficient that depends on unknowns (`x * y = 1` for y) is still
+        // solved explicitly: a zero there is a singular point of the model, which the run-time
+        // reports with the equation's span.
         if (!given(c)) {
-            auto how = symbolic::solvability(sys_.dag, residual(r), s, is_unknown_);
-            // A coefficient that depends on unknowns (`x * y = 1` for y) is still solved
-            // explicitly: a zero there is a singular point of the model the run-time reports
-            // with the equation's span.
-            if (how != symbolic::Solvability::Nonlinear && how != symbolic::Solvability::None) {
-                if (auto value = symbolic::solve_for(sys_.dag, residual(r), s)) {
-                    block.kind = BlockKind::Explicit;
-                    block.inner.push_back({s, *value, cs_.equation_of[static_cast<std::size_t>(r)]});
-                    return block;
-                }
+            if (auto value = forms_.solve(sys_.dag, residual(r), s)) {
+                block.kind = BlockKind::Explicit;
+                block.inner.push_back({s, *value, cs_.equation_of[static_cast<std::size_t>(r)]});
+                return block;
             }
             if (discrete(c)) {
                 diags_.error("G040", cs_.span_of(r),
@@ -160,10 +159,11 @@ private:
         block.tearing = {s};
         block.residuals = {residual(r)};
         block.residual_equations = {cs_.equation_of[static_cast<std::size_t>(r)]};
-        auto lf = symbolic::linear_form(sys_.dag, residual(r), s);
-        if (!lf) {
+        const auto lf = forms_.get(sys_.dag, residual(r), s);
+        const auto coefficient = lf ? sys_.dag.constant_value(lf->coefficient) : std::nullopt;
+        if (!lf || (coefficient && *coefficient == 0.0)) {
             block.nonlinear = true;
-        } else {
+        } else if (!coefficient) {
             mark(block.symbols, 1);
             block.nonlinear = depends_on_marked(lf->coefficient);
             mark(block.symbols, 0);
@@ -210,7 +210,7 @@ private:
             }
         for (std::size_t k = 0; k < t.inner_rows.size(); ++k) {
             const std::int32_t r = t.inner_rows[k], c = t.inner_columns[k];
-            auto value = symbolic::solve_for(sys_.dag, residual(r), symbol(c));
+            auto value = forms_.solve(sys_.dag, residual(r), symbol(c));
             if (!value) {
                 diags_.error("G049", cs_.span_of(r),
                              fmt::format("internal: tearing assigned `{}` from {}, which cannot "
@@ -249,7 +249,7 @@ private:
                 symbolic::collect_symbols(sys_.dag, block.residuals[i], syms);
                 for (std::int32_t s : syms) {
                     if (!marked(s)) continue;
-                    auto lf = symbolic::linear_form(sys_.dag, block.residuals[i], s);
+                    auto lf = forms_.get(sys_.dag, block.residuals[i], s);
                     if (!lf || depends_on_marked(lf->coefficient)) {
                         block.nonlinear = true;
                         break;
@@ -268,14 +268,22 @@ private:
             return it == d.end() ? nullptr : &it->second;
         };
         bool failed = false;
+        std::vector<std::int32_t> oversized;
         for (const Assignment& a : block.inner)
-            d[a.symbol] = chain_rule(sys_.dag, rules_, a.value, lookup, failed);
+            d[a.symbol] = chain_rule(sys_.dag, rules_, a.value, lookup, failed, oversized);
         const std::size_t n = block.tearing.size();
         std::vector<NodeId> matrix(n * n, sys_.dag.zero());
         for (std::size_t i = 0; i < n; ++i)
             for (const auto& [j, entry] :
-                 chain_rule(sys_.dag, rules_, block.residuals[i], lookup, failed))
+                 chain_rule(sys_.dag, rules_, block.residuals[i], lookup, failed, oversized))
                 matrix[i * n + static_cast<std::size_t>(j)] = entry;
+        if (!oversized.empty() && !failed) {
+            // The matrix would be too large to write out (a long chain inside the loop): the
+            // integrator iterates on the loop instead; linear is not known, so nonlinear.
+            block.kind = BlockKind::Residual;
+            block.nonlinear = true;
+            return block;
+        }
         bool linear = !failed;
         for (std::size_t k = 0; k < matrix.size() && linear; ++k)
             if (!sys_.dag.is_constant(matrix[k]) && depends_on_marked(matrix[k]))
@@ -314,6 +322,7 @@ private:
 
     EquationSystem& sys_;
     ReductionRules& rules_;
+    LinearForms& forms_;
     const CausalSystem& cs_;
     std::int32_t max_tearing_;
     syntax::Diagnostics& diags_;
@@ -327,11 +336,43 @@ private:
 
 }  // namespace
 
+std::optional<symbolic::LinearForm> LinearForms::get(symbolic::Dag& dag, NodeId residual,
+                                                      std::int32_t s) {
+    const std::uint64_t k = key(residual, s);
+    if (auto it = forms_.find(k); it != forms_.end()) {
+        if (it->second.coefficient == symbolic::kNoNode) return std::nullopt;
+        return it->second;
+    }
+    auto lf = symbolic::linear_form(dag, residual, s);
+    forms_.emplace(k, lf ? *lf : symbolic::LinearForm{});
+    return lf;
+}
+
+std::optional<NodeId> LinearForms::solve(symbolic::Dag& dag, NodeId residual, std::int32_t s) {
+    const std::uint64_t k = key(residual, s);
+    if (auto it = solutions_.find(k); it != solutions_.end()) {
+        if (it->second == symbolic::kNoNode) return std::nullopt;
+        return it->second;
+    }
+    NodeId value = symbolic::kNoNode;
+    if (auto lf = get(dag, residual, s)) {
+        // The common coefficients +-1 and constants take one DAG operation, not three.
+        auto c = dag.constant_value(lf->coefficient);
+        if (!c) value = dag.div(dag.neg(lf->rest), lf->coefficient);
+        else if (*c == -1.0) value = lf->rest;
+        else if (*c == 1.0) value = dag.neg(lf->rest);
+        else if (*c != 0.0) value = dag.mul(dag.constant(-1.0 / *c), lf->rest);
+    }
+    solutions_.emplace(k, value);
+    if (value == symbolic::kNoNode) return std::nullopt;
+    return value;
+}
+
 std::optional<std::vector<Block>> causalize(EquationSystem& sys, ReductionRules& rules,
-                                            const CausalSystem& system,
+                                            LinearForms& forms, const CausalSystem& system,
                                             std::int32_t max_tearing_block,
                                             syntax::Diagnostics& diags, CausalStats& stats) {
-    return Causalizer(sys, rules, system, max_tearing_block, diags, stats).run();
+    return Causalizer(sys, rules, forms, system, max_tearing_block, diags, stats).run();
 }
 
 }  // namespace lbrm::dae::detail

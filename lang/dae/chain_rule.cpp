@@ -7,9 +7,21 @@
 
 namespace lbrm::dae::detail {
 
+namespace {
+
+// Children of the node and of its children: what one more product or sum with it costs.
+std::size_t size_of(const symbolic::Dag& dag, NodeId n) {
+    auto ch = dag.children(n);
+    std::size_t size = ch.size();
+    for (NodeId c : ch) size += dag.children(c).size();
+    return size;
+}
+
+}  // namespace
+
 SparseDerivative chain_rule(symbolic::Dag& dag, symbolic::DerivativeRules& rules, NodeId root,
                             const std::function<const SparseDerivative*(std::int32_t)>& derivative_of,
-                            bool& failed) {
+                            bool& failed, std::vector<std::int32_t>& oversized) {
     std::vector<std::int32_t> symbols;
     symbolic::collect_symbols(dag, root, symbols);
     SparseDerivative terms;
@@ -40,7 +52,10 @@ SparseDerivative chain_rule(symbolic::Dag& dag, symbolic::DerivativeRules& rules
             for (std::size_t k = i; k < j; ++k) parts.push_back(terms[k].second);
             sum = dag.add(parts);
         }
-        if (auto v = dag.constant_value(sum); !(v && *v == 0.0)) out.emplace_back(terms[i].first, sum);
+        if (auto v = dag.constant_value(sum); !(v && *v == 0.0)) {
+            if (size_of(dag, sum) > kMaxDerivativeSize) oversized.push_back(terms[i].first);
+            else out.emplace_back(terms[i].first, sum);
+        }
         i = j;
     }
     return out;

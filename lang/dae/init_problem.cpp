@@ -39,7 +39,7 @@ graph::Bipartite rows_to_graph(std::int32_t columns,
 
 }  // namespace
 
-bool build_init_problem(Dae& dae, const Classified& cls, ReductionRules& rules,
+bool build_init_problem(Dae& dae, const Classified& cls, ReductionRules& rules, LinearForms& forms,
                         const ReduceOptions& options, syntax::Diagnostics& diags,
                         PassReport& report) {
     EquationSystem& sys = dae.system;
@@ -88,7 +88,10 @@ bool build_init_problem(Dae& dae, const Classified& cls, ReductionRules& rules,
         }
         init_symbols.push_back(std::move(syms));
     }
+    bool any_parameter = false;
+    for (const Symbol& sym : sys.symbols) any_parameter = any_parameter || sym.kind == SymbolKind::Parameter;
     for (const ScalarEquation& eq : dae.equations) {
+        if (!any_parameter) break;
         std::vector<std::int32_t> syms;
         symbolic::collect_symbols(sys.dag, eq.residual, syms);
         for (std::int32_t s : syms) {
@@ -248,7 +251,7 @@ bool build_init_problem(Dae& dae, const Classified& cls, ReductionRules& rules,
         return describe_equation(sys, equation(cs.equation_of[static_cast<std::size_t>(row)]));
     };
     CausalStats stats;
-    auto blocks = causalize(sys, rules, cs, options.max_tearing_block, diags, stats);
+    auto blocks = causalize(sys, rules, forms, cs, options.max_tearing_block, diags, stats);
     init.unknowns = column_symbol;
     report.unknowns = n_columns;
     report.equations = static_cast<std::int64_t>(cs.residuals.size());

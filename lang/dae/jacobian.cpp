@@ -5,8 +5,9 @@
 // sparse derivative with respect to the components (seeds), so the cost is the size of the
 // assignments times the number of components each depends on (no pass over all rows x columns).
 //
-// Left out: derivatives through the solution of a Linear block (z = A^-1 b has no DAG form);
-// entries reached that way are marked `numeric` for the runtime to approximate.
+// Left out: derivatives through the solution of a Linear block (z = A^-1 b has no DAG form), and
+// derivatives that would grow past kMaxDerivativeSize (long chains of products, see
+// chain_rule); entries reached that way are marked `numeric` for the runtime to approximate.
 #include "lang/dae/reduce_internal.hpp"
 
 #include <algorithm>
@@ -47,13 +48,14 @@ public:
     // The derivative of a value, and the seeds it depends on non-symbolically.
     std::pair<SparseDerivative, SeedSet> of(NodeId value) {
         bool failed = false;
+        oversized_.clear();
         SparseDerivative d = chain_rule(
             dae_.system.dag, rules_, value,
             [this](std::int32_t s) -> const SparseDerivative* {
                 return &d_[static_cast<std::size_t>(s)];
             },
-            failed);
-        SeedSet numeric;
+            failed, oversized_);
+        SeedSet numeric(oversized_.begin(), oversized_.end());
         symbols_.clear();
         symbolic::collect_symbols(dae_.system.dag, value, symbols_);
         for (std::int32_t s : symbols_) {
@@ -97,6 +99,7 @@ private:
     std::vector<SparseDerivative> d_;
     std::vector<SeedSet> numeric_;
     std::vector<std::int32_t> symbols_;
+    std::vector<std::int32_t> oversized_;
 };
 
 }  // namespace

@@ -138,7 +138,8 @@ std::optional<Dae> reduce(flat::FlatModel model, syntax::Diagnostics& diags,
         return detail::describe_equation(sys, dae.equations[static_cast<std::size_t>(row)]);
     };
     detail::CausalStats stats;
-    auto blocks = detail::causalize(sys, rules, cs, options.max_tearing_block, diags, stats);
+    detail::LinearForms forms;
+    auto blocks = detail::causalize(sys, rules, forms, cs, options.max_tearing_block, diags, stats);
     {
         std::size_t largest = 0;
         if (blocks)
@@ -180,7 +181,7 @@ std::optional<Dae> reduce(flat::FlatModel model, syntax::Diagnostics& diags,
     {
         Stopwatch t;
         PassReport report;
-        bool ok = detail::build_init_problem(dae, cls, rules, options, diags, report);
+        bool ok = detail::build_init_problem(dae, cls, rules, forms, options, diags, report);
         report.seconds = t.seconds();
         dae.passes.push_back(report);
         if (!ok || failed()) return std::nullopt;

@@ -13,6 +13,7 @@
 #include "lang/symbolic/differentiate.hpp"
 #include "lang/symbolic/function_derivative.hpp"
 #include "lang/symbolic/print.hpp"
+#include "lang/symbolic/solve.hpp"
 #include "lang/syntax/diagnostics.hpp"
 
 #include <chrono>
@@ -20,6 +21,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace lbrm::dae::detail {
@@ -114,9 +116,15 @@ using SparseDerivative = std::vector<std::pair<std::int32_t, NodeId>>;
 /// d(root) = sum over the symbols s of root of (d root / d s) * derivative_of(s); symbols whose
 /// derivative_of is null or empty do not depend on the seeds. `failed` is set when a partial
 /// derivative cannot be formed (a Boolean, a function without derivative).
+///
+/// Canonical products and sums are flat, so a chain v_k := f(v_{k-1}) would give derivatives
+/// with k factors each, built in O(k): quadratic over the chain. Entries larger than
+/// kMaxDerivativeSize (children over two levels) are dropped and their seeds appended to
+/// `oversized` (the caller treats them numerically), which keeps the pass linear.
+inline constexpr std::size_t kMaxDerivativeSize = 64;
 SparseDerivative chain_rule(symbolic::Dag& dag, symbolic::DerivativeRules& rules, NodeId root,
                             const std::function<const SparseDerivative*(std::int32_t)>& derivative_of,
-                            bool& failed);
+                            bool& failed, std::vector<std::int32_t>& oversized);
 
 // ---------------------------------------------------------------------------------------------
 // Passes.
@@ -170,12 +178,30 @@ struct CausalStats {
     double blt_seconds = 0, tearing_seconds = 0;
 };
 
+/// Linear forms of residuals in symbols, computed once per (residual, symbol): the DAE and the
+/// initialization problem causalize mostly the same equations.
+class LinearForms {
+public:
+    /// The linear form of `residual` in s, or nullopt when it is not linear in s.
+    std::optional<symbolic::LinearForm> get(symbolic::Dag& dag, NodeId residual, std::int32_t s);
+    /// residual = 0 solved for s (-rest / coefficient), or nullopt when not linear in s or the
+    /// coefficient is the constant 0.
+    std::optional<NodeId> solve(symbolic::Dag& dag, NodeId residual, std::int32_t s);
+
+private:
+    static std::uint64_t key(NodeId residual, std::int32_t s) {
+        return (static_cast<std::uint64_t>(residual) << 32) | static_cast<std::uint32_t>(s);
+    }
+    std::unordered_map<std::uint64_t, symbolic::LinearForm> forms_;  // coefficient kNoNode: nonlinear
+    std::unordered_map<std::uint64_t, NodeId> solutions_;            // kNoNode: none
+};
+
 /// Perfect matching, BLT (Tarjan), then each block: scalar blocks solved with solve_for when
 /// explicit, loops torn (Cellier) with solvability from symbolic::solvability; linear loops
 /// become Linear blocks (matrix from total partial derivatives), the others Residual blocks.
 /// Reports G040-G049. Returns nullopt on error.
 std::optional<std::vector<Block>> causalize(EquationSystem& sys, ReductionRules& rules,
-                                            const CausalSystem& system,
+                                            LinearForms& forms, const CausalSystem& system,
                                             std::int32_t max_tearing_block,
                                             syntax::Diagnostics& diags, CausalStats& stats);
 
@@ -183,7 +209,7 @@ std::optional<std::vector<Block>> causalize(EquationSystem& sys, ReductionRules&
 void build_jacobian(Dae& dae, ReductionRules& rules);
 
 /// Modelica 8.6 initialization (G030-G039). Returns false on error.
-bool build_init_problem(Dae& dae, const Classified& cls, ReductionRules& rules,
+bool build_init_problem(Dae& dae, const Classified& cls, ReductionRules& rules, LinearForms& forms,
                         const ReduceOptions& options, syntax::Diagnostics& diags,
                         PassReport& report);
 

@@ -319,3 +319,28 @@ TEST_CASE("a chain of 10,000 equations reduces in linear time") {
     MESSAGE("10,000 equations: flatten + reduce " << seconds << " s, passes " << reduce_seconds
                                                   << " s");
 }
+
+TEST_CASE("a long algebraic chain: the Jacobian entry through it is left numeric, not quadratic") {
+    // dy[n]/dx is a product of n factors; written out for every prefix it would be quadratic.
+    const int n = 3000;
+    std::string text = "model Chain\n  parameter Integer n = " + std::to_string(n) +
+                       ";\n  Real x(start = 1, fixed = true), y[n];\nequation\n  der(x) = -y[n];\n"
+                       "  y[1] = sin(x);\n  for i in 2:n loop\n    y[i] = 0.5 * y[i - 1] + sin(y[i - 1]);\n"
+                       "  end for;\nend Chain;\n";
+    Reduced r = reduce_source(text, "Chain");
+    INFO(r.messages);
+    REQUIRE(r.dae);
+    REQUIRE(r.dae->jacobian.size() == 1);  // column x: d/dx numeric, d/d der(x) symbolic
+    CHECK(r.dae->jacobian[0].numeric);
+    CHECK(r.dae->jacobian[0].d_y == symbolic::kNoNode);
+    CHECK(r.dae->jacobian[0].d_yp != symbolic::kNoNode);
+    // A short chain stays symbolic.
+    Reduced s = reduce_source(
+        "model Short\n  Real x(start = 1, fixed = true), y1, y2;\nequation\n  der(x) = -y2;\n"
+        "  y1 = sin(x);\n  y2 = 0.5 * y1 + sin(y1);\nend Short;\n",
+        "Short");
+    REQUIRE(s.dae);
+    REQUIRE(s.dae->jacobian.size() == 1);
+    CHECK(!s.dae->jacobian[0].numeric);
+    CHECK(s.dae->jacobian[0].d_y != symbolic::kNoNode);
+}
