@@ -52,7 +52,7 @@ public:
     std::optional<std::vector<Block>> run() {
         const graph::Bipartite& g = cs_.incidence;
         Stopwatch blt_time;
-        graph::Matching m = graph::maximum_matching(g);
+        graph::Matching m = graph::maximum_matching(g, cs_.warm.var_of.empty() ? nullptr : &cs_.warm);
         if (!m.perfect()) {
             report_singular(m);
             return std::nullopt;

@@ -329,18 +329,6 @@ IndexReduction reduce_index(EquationSystem& sys, std::vector<ScalarEquation>& eq
         diags.error("G012", {}, fmt::format("state selection failed: {}", choice.failure));
         return out;
     }
-    for (const auto& set : choice.start_dependent) {
-        std::vector<std::int32_t> names;
-        for (std::int32_t c : set.candidates) names.push_back(isys.symbol(c));
-        const Symbol& lead = sys.symbols[static_cast<std::size_t>(
-            base_symbol(sys, names.empty() ? 0 : names.front()))];
-        diags.warning("G013", lead.span,
-                      fmt::format("state selection depends on the start values: {} of {} "
-                                  "became dummy derivatives because the Jacobian at the start "
-                                  "point is regular for that choice; the choice is static and "
-                                  "may become singular later in the simulation",
-                                  set.dummies, name_list(sys, names, 12)));
-    }
     for (std::int32_t c : choice.always_violated) {
         const Symbol& s = sys.symbols[static_cast<std::size_t>(base_symbol(sys, isys.symbol(c)))];
         diags.warning("G014", s.span,
@@ -355,6 +343,25 @@ IndexReduction reduce_index(EquationSystem& sys, std::vector<ScalarEquation>& eq
     }
     report.detail = fmt::format("{} equations differentiated", pres.differentiations);
     finish(choice.state_columns);
+    // Warned after the choice is known, so the message names what was chosen.
+    std::vector<char> dummy_column(static_cast<std::size_t>(isys.columns()), 0);
+    for (std::int32_t c : choice.dummy_columns) dummy_column[static_cast<std::size_t>(c)] = 1;
+    for (const auto& set : choice.start_dependent) {
+        std::vector<std::int32_t> names, chosen;
+        for (std::int32_t c : set.candidates) {
+            names.push_back(isys.symbol(c));
+            if (dummy_column[static_cast<std::size_t>(c)]) chosen.push_back(isys.symbol(c));
+        }
+        const Symbol& lead = sys.symbols[static_cast<std::size_t>(
+            base_symbol(sys, names.empty() ? 0 : names.front()))];
+        diags.warning("G013", lead.span,
+                      fmt::format("state selection depends on the start values: {} chosen "
+                                  "as dummy derivatives among the candidates {}, because the "
+                                  "Jacobian at the start point is regular for that choice; the "
+                                  "choice is static and may become singular later in the "
+                                  "simulation",
+                                  name_list(sys, chosen, 12), name_list(sys, names, 12)));
+    }
     report.detail += fmt::format(", {} states, {} dummy derivatives", out.states.size(),
                                  out.dummies.size());
     return out;

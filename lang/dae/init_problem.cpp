@@ -113,8 +113,18 @@ bool build_init_problem(Dae& dae, const Classified& cls, ReductionRules& rules, 
                 cols.push_back(column_of[static_cast<std::size_t>(s)]);
         return cols;
     };
-    for (const ScalarEquation& eq : dae.equations) {
-        rows.push_back(row_of(eq.residual));
+    for (std::size_t e = 0; e < dae.equations.size(); ++e) {
+        const ScalarEquation& eq = dae.equations[e];
+        if (any_parameter) {
+            rows.push_back(row_of(eq.residual));
+        } else {
+            // Without symbolic parameters the DAE's incidence is the one already known.
+            std::vector<std::int32_t> cols;
+            for (std::int32_t s : cls.incidence[e])
+                if (column_of[static_cast<std::size_t>(s)] >= 0)
+                    cols.push_back(column_of[static_cast<std::size_t>(s)]);
+            rows.push_back(std::move(cols));
+        }
         residuals.push_back(eq.residual);
     }
     for (const ScalarEquation& eq : sys.initial_equations) {
@@ -126,7 +136,7 @@ bool build_init_problem(Dae& dae, const Classified& cls, ReductionRules& rules, 
     auto start_equation = [&](std::int32_t s) {
         const Symbol& sym = sys.symbols[static_cast<std::size_t>(s)];
         ScalarEquation eq;
-        eq.residual = sys.dag.sub(sys.dag.symbol(s), sys.dag.constant(sym.start.value_or(0.0)));
+        eq.residual = sys.dag.add(sys.dag.symbol(s), sys.dag.constant(-sym.start.value_or(0.0)));
         eq.span = sym.span;
         return eq;
     };
@@ -234,8 +244,17 @@ bool build_init_problem(Dae& dae, const Classified& cls, ReductionRules& rules, 
     // The square system, causalized like the DAE (nothing is given by an integrator here).
     CausalSystem cs;
     std::vector<std::vector<std::int32_t>> kept_rows;
+    // The tiered matching, renumbered to the kept rows, with each assumed row on its variable.
+    cs.warm.eq_of.assign(static_cast<std::size_t>(n_columns), -1);
     for (std::size_t r = 0; r < rows.size(); ++r) {
         if (left_out[r]) continue;
+        const auto k = static_cast<std::int32_t>(cs.residuals.size());
+        std::int32_t c = r < m.var_of.size() ? m.var_of[r] : rows[r].front();
+        cs.warm.var_of.push_back(c);
+        if (c >= 0) {
+            cs.warm.eq_of[static_cast<std::size_t>(c)] = k;
+            ++cs.warm.size;
+        }
         cs.residuals.push_back(residuals[r]);
         cs.equation_of.push_back(static_cast<std::int32_t>(r));
         kept_rows.push_back(rows[r]);

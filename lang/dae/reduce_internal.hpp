@@ -168,6 +168,8 @@ struct CausalSystem {
     /// Residual blocks. Empty = none.
     std::vector<char> given;
     std::vector<char> discrete;             ///< by column: must be assigned explicitly
+    /// A matching to start from (perfect when the caller already has one), or empty.
+    graph::Matching warm;
     std::function<Span(std::int32_t row)> span_of;
     std::function<std::string(std::int32_t row)> describe_row;
 };
