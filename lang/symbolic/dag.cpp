@@ -204,6 +204,8 @@ std::optional<double> Dag::constant_value(NodeId id) const {
 // Leaves
 
 NodeId Dag::constant(double v) {
+    if (v == 0 && nodes_.size() > 1) return zero_;  // the commonest two, without a lookup
+    if (v == 1 && nodes_.size() > 1) return one_;
     Node n;
     n.kind = Kind::Const;
     // One node per value: -0 is 0, every NaN is the same NaN.
