@@ -160,8 +160,8 @@ void Flattener::create_variables(Instance* node) {
         // causality is kept only for top-level inputs/outputs (also inside top-level connectors)
         bool top = true;
         for (const Instance* p = node->parent; p && p->parent; p = p->parent) {
-            if (p->parent->kind == InstKind::Array) continue;
-            if (!(p->cls && is_connector_class(p->cls)) && p->kind != InstKind::Array) top = false;
+            if (p->kind == InstKind::Array) continue;  // its elements decide
+            if (!(p->cls && is_connector_class(p->cls))) top = false;
         }
         flat::ScalarType t = scalar_type(node->cls);
         std::int32_t et = t == flat::ScalarType::Enumeration ? enum_index(node->cls) : -1;
