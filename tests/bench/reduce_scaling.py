@@ -129,7 +129,7 @@ end Chain;
 FAMILIES = {
     "first_order": (FIRST_ORDER, 3, 1),
     "mass_spring": (MASS_SPRING, 9, 2),
-    "gear_chain": (GEAR_CHAIN, 30, 4),
+    "gear_chain": (GEAR_CHAIN, 30, 2),
 }
 
 TIME_LINE = re.compile(r"^time\s+(\S+)\s+([0-9.]+)\s+s\s*$")
