@@ -308,7 +308,7 @@ NodeId Dag::add(std::span<const NodeId> terms_in) {
             result.push_back(like.base);
             continue;
         }
-        const Node& b = nodes_[like.base];
+        const Node b = nodes_[like.base];  // a copy: constant() below may grow nodes_
         const bool plain_product =
             b.kind == Kind::Mul && nodes_[child_table_[b.first]].kind != Kind::Const;
         if (plain_product) {
