@@ -270,7 +270,8 @@ private:
         bool failed = false;
         std::vector<std::int32_t> oversized;
         for (const Assignment& a : block.inner)
-            d[a.symbol] = chain_rule(sys_.dag, rules_, a.value, lookup, failed, oversized);
+            if (!rules_.is_discrete(a.symbol))  // piecewise constant: derivative 0
+                d[a.symbol] = chain_rule(sys_.dag, rules_, a.value, lookup, failed, oversized);
         const std::size_t n = block.tearing.size();
         std::vector<NodeId> matrix(n * n, sys_.dag.zero());
         for (std::size_t i = 0; i < n; ++i)

@@ -68,6 +68,13 @@ public:
     }
 
     void assign(std::int32_t s, NodeId value) {
+        // A discrete variable is constant between events: derivative 0 (its relation is not
+        // differentiated).
+        if (rules_.is_discrete(s)) {
+            d_[static_cast<std::size_t>(s)].clear();
+            numeric_[static_cast<std::size_t>(s)].clear();
+            return;
+        }
         auto [d, numeric] = of(value);
         d_[static_cast<std::size_t>(s)] = std::move(d);
         numeric_[static_cast<std::size_t>(s)] = std::move(numeric);

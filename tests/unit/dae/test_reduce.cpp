@@ -344,3 +344,40 @@ TEST_CASE("a long algebraic chain: the Jacobian entry through it is left numeric
     CHECK(!s.dae->jacobian[0].numeric);
     CHECK(s.dae->jacobian[0].d_y != symbolic::kNoNode);
 }
+
+TEST_CASE("discrete unknowns given by equations are explicit blocks with derivative 0") {
+    Reduced r = reduce_source(R"(
+model Disc
+  Real x(start = 1, fixed = true);
+  Boolean b;
+  Integer n(start = 0, fixed = true);
+  Real y;
+equation
+  b = x > 0.5;
+  der(x) = if b then -x else 1 + y * x;
+  y = if b then 0 else n;
+  when x < 0.2 then
+    n = pre(n) + 1;
+  end when;
+end Disc;
+)",
+                               "Disc");
+    INFO(r.messages);
+    REQUIRE(r.dae);
+    CHECK(r.role("b") == dae::Role::Discrete);
+    CHECK(r.role("n") == dae::Role::Discrete);
+    CHECK(r.dae->blocks.size() == 3);
+    CHECK(r.dae->blocks[0].kind == dae::BlockKind::Explicit);
+    CHECK(r.names({r.dae->blocks[0].inner[0].symbol}) == std::vector<std::string>{"b"});
+    CHECK(r.dae->zero_crossings.size() == 2);
+    // d F / d x away from the event: -(-1) for b true, through the if and not through b.
+    REQUIRE(r.dae->jacobian.size() == 1);
+    CHECK(!r.dae->jacobian[0].numeric);
+    Evaluator ev(*r.dae);
+    ev.set(r.symbol("x"), 0.8);
+    REQUIRE(ev.run(r.dae->blocks));
+    CHECK(ev.eval(r.dae->jacobian[0].d_y) == doctest::Approx(1.0));
+    // Initialization does not iterate on discrete variables: n keeps its start (when-assigned).
+    CHECK(std::find(r.dae->init.unknowns.begin(), r.dae->init.unknowns.end(), r.symbol("n")) ==
+          r.dae->init.unknowns.end());
+}
