@@ -195,16 +195,9 @@ IndexReduction reduce_index(EquationSystem& sys, std::vector<ScalarEquation>& eq
         for (std::int32_t c : state_columns) {
             out.states.push_back(isys.symbol(c));
             std::int32_t d = isys.derivative_column(c);
-            if (d >= 0 && is_state[static_cast<std::size_t>(d)]) {
-                const Symbol& s = sys.symbols[static_cast<std::size_t>(isys.symbol(c))];
-                diags.error("G016", s.span,
-                            fmt::format("unsupported: `{}` is a state and so is its derivative "
-                                        "`{}` (write the model in first-order form with a "
-                                        "variable for the derivative)",
-                                        s.name,
-                                        sys.symbols[static_cast<std::size_t>(isys.symbol(d))].name));
-                ok = false;
-            }
+            // der(x) a state too (a second-order state, `der(der(x)) = ...`): reduce() gives x
+            // a separate derivative symbol tied to the state der(x) by an equation.
+            if (d >= 0 && is_state[static_cast<std::size_t>(d)]) out.higher_order.push_back(isys.symbol(c));
         }
         std::sort(out.states.begin(), out.states.end());
         std::vector<char> state_derivative(sys.symbols.size(), 0);

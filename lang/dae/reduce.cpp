@@ -99,6 +99,31 @@ std::optional<Dae> reduce(flat::FlatModel model, syntax::Diagnostics& diags,
         dae.roles[static_cast<std::size_t>(s)] = Role::State;
         dae.derivatives.push_back(sys.symbols[static_cast<std::size_t>(s)].derivative);
     }
+    // A state x whose derivative D = der(x) is a state too: IDA integrates both, so y'(x) needs
+    // a symbol of its own, `$der(x)`, with the equation $der(x) = D (first-order form).
+    for (std::int32_t x : index.higher_order) {
+        const auto i = static_cast<std::size_t>(
+            std::find(dae.states.begin(), dae.states.end(), x) - dae.states.begin());
+        const std::int32_t d = dae.derivatives[i];
+        Symbol p;
+        p.name = "$" + sys.symbols[static_cast<std::size_t>(d)].name;
+        p.kind = SymbolKind::Derivative;
+        p.derivative_of = x;
+        p.span = sys.symbols[static_cast<std::size_t>(x)].span;
+        const auto ps = static_cast<std::int32_t>(sys.symbols.size());
+        sys.symbols.push_back(std::move(p));
+        dae.roles.push_back(Role::Unused);
+        cls.klass.push_back(detail::SymbolClass::Continuous);
+        cls.when_assigned.push_back(0);
+        cls.aliased.push_back(0);
+        ScalarEquation eq;
+        eq.residual = sys.dag.sub(sys.dag.symbol(ps), sys.dag.symbol(d));
+        eq.span = sys.symbols[static_cast<std::size_t>(x)].span;
+        dae.equations.push_back(eq);
+        cls.incidence.push_back({ps, d});
+        dae.derivatives[i] = ps;
+        index.algebraic.push_back(ps);
+    }
     for (std::int32_t d : dae.derivatives) dae.roles[static_cast<std::size_t>(d)] = Role::StateDerivative;
     dae.dummy_derivatives = index.dummies;
     for (std::int32_t d : index.dummies) dae.roles[static_cast<std::size_t>(d)] = Role::DummyDerivative;
@@ -109,7 +134,7 @@ std::optional<Dae> reduce(flat::FlatModel model, syntax::Diagnostics& diags,
             dae.roles[static_cast<std::size_t>(a)] = Role::Algebraic;
 
     detail::CausalSystem cs;
-    std::vector<std::int32_t> column_of(n_symbols, -1);
+    std::vector<std::int32_t> column_of(sys.symbols.size(), -1);
     auto add_column = [&](std::int32_t s) {
         column_of[static_cast<std::size_t>(s)] = static_cast<std::int32_t>(cs.column_symbol.size());
         cs.column_symbol.push_back(s);

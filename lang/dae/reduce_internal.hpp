@@ -145,6 +145,8 @@ struct IndexReduction {
     /// Higher derivatives index reduction made (der(der(x))) that are no state derivatives:
     /// algebraic too (role DummyDerivative), not listed in Dae::dummy_derivatives.
     std::vector<std::int32_t> higher_dummies;
+    /// States whose derivative is a state too (x and der(x) both integrated).
+    std::vector<std::int32_t> higher_order;
     std::vector<std::int32_t> algebraic;    ///< the other continuous unknowns of the final system
     std::int32_t differentiations = 0;
 };

@@ -200,19 +200,31 @@ end InputIndex;
     CHECK(contains(r.text_of("R040"), "`u`"));
 }
 
-TEST_CASE("a second derivative written directly is reported as unsupported") {
+TEST_CASE("a second derivative written directly: x and der(x) are both states") {
     Reduced r = reduce_source(R"(
 model Second
   Real x(start = 1, fixed = true);
 equation
-  der(der(x)) = -x;
+  der(der(x)) = -4 * x;
 end Second;
 )",
                                "Second");
     INFO(r.messages);
-    CHECK(!r.dae);
-    CHECK(r.has_code("G016"));
-    CHECK(contains(r.text_of("G016"), "unsupported: "));
+    REQUIRE(r.dae);
+    const dae::Dae& d = *r.dae;
+    CHECK(r.names(d.states) == std::vector<std::string>{"x", "der(x)"});
+    // y'(x) gets its own symbol, tied to the state der(x) by an equation (first-order form).
+    CHECK(r.names(d.derivatives) == std::vector<std::string>{"$der(x)", "der(der(x))"});
+    CHECK(r.role("$der(x)") == dae::Role::StateDerivative);
+    CHECK(r.role("der(x)") == dae::Role::State);
+    Evaluator ev(d);
+    ev.set(r.symbol("x"), 0.5);
+    ev.set(r.symbol("der(x)"), 0.2);
+    REQUIRE(ev.run(d.blocks));
+    CHECK(ev.get(r.symbol("der(der(x))")) == doctest::Approx(-2.0));
+    CHECK(ev.get(r.symbol("$der(x)")) == doctest::Approx(0.2));
+    // Initialization: der(x) has no start value given, so it is assumed (a state).
+    CHECK(r.names(d.init.assumed_fixed) == std::vector<std::string>{"der(x)"});
 }
 
 TEST_CASE("a pendulum started at its centre has no regular state selection") {
