@@ -32,6 +32,11 @@ private:
     NodeId der(NodeId child) const { return memo_.at(child); }
     NodeId c(double v) { return d_.constant(v); }
     bool is_zero(NodeId id) const;
+    /// function_derivative(f), asked once per function; nullptr with failure_ set.
+    const FunctionDerivative* base_derivative(std::int32_t f);
+    static bool takes_derivative(const FunctionDerivative& fd, std::size_t input) {
+        return input < fd.derivative_input.size() && fd.derivative_input[input] >= 0;
+    }
 
     Dag& d_;
     DerivativeRules& rules_;
@@ -39,6 +44,9 @@ private:
     std::int32_t s_;
     std::unordered_map<NodeId, NodeId>& memo_;
     std::unordered_map<std::int32_t, const FunctionDerivative*> function_derivatives_;
+    /// Per call node: the derivative its chain rule uses (the annotation's, or the derived
+    /// algorithm when a zeroDerivative argument varies).
+    std::unordered_map<NodeId, const FunctionDerivative*> call_derivative_;
     std::string failure_;
 };
 
@@ -49,6 +57,20 @@ bool Differentiator::is_zero(NodeId id) const {
     for (NodeId e : d_.children(id))
         if (!is_zero(e)) return false;  // arrays of arrays do not occur: elements are scalars
     return true;
+}
+
+const FunctionDerivative* Differentiator::base_derivative(std::int32_t f) {
+    auto [it, inserted] = function_derivatives_.emplace(f, nullptr);
+    if (inserted) {
+        std::string why;
+        it->second = rules_.function_derivative(f, why);
+        if (!it->second) {
+            function_derivatives_.erase(it);
+            failure_ = why.empty() ? "function has no derivative" : why;
+            return nullptr;
+        }
+    }
+    return it->second;
 }
 
 Derivative Differentiator::run(NodeId root) {
@@ -125,20 +147,42 @@ bool Differentiator::needed_children(NodeId id, std::vector<NodeId>& out) {
             return true;
         }
     case Kind::Call: {
-        auto [it, inserted] = function_derivatives_.emplace(n.function, nullptr);
-        if (inserted) {
-            std::string why;
-            it->second = rules_.function_derivative(n.function, why);
-            if (!it->second) {
-                function_derivatives_.erase(it);
-                failure_ = why.empty() ? "function has no derivative" : why;
-                return false;
-            }
+        const FunctionDerivative* base = base_derivative(n.function);
+        if (!base) return false;
+        // First the inputs the derivative takes, and the zeroDerivative ones, whose derivative
+        // must be zero for it to hold.
+        bool known = true;
+        for (std::size_t i = 0; i < ch.size(); ++i) {
+            if (!takes_derivative(*base, i) && !rules_.needs_zero_derivative(n.function, i))
+                continue;
+            out.push_back(ch[i]);
+            known = known && memo_.count(ch[i]);
         }
-        const FunctionDerivative& fd = *it->second;
+        call_derivative_[id] = base;
+        if (!known) return true;  // asked again once those are differentiated
+        std::vector<bool> nonzero(ch.size(), false);
+        bool zero_input_varies = false;
+        for (std::size_t i = 0; i < ch.size(); ++i) {
+            const bool zero_only =
+                !takes_derivative(*base, i) && rules_.needs_zero_derivative(n.function, i);
+            if (!takes_derivative(*base, i) && !zero_only) continue;
+            nonzero[i] = !is_zero(memo_.at(ch[i]));
+            zero_input_varies = zero_input_varies || (zero_only && nonzero[i]);
+        }
+        if (!zero_input_varies) return true;
+        // A varying zeroDerivative argument: the annotation does not hold for this call.
+        std::string why;
+        const FunctionDerivative* alt =
+            rules_.function_derivative_for_call(n.function, nonzero, why);
+        if (!alt) {
+            failure_ = why.empty() ? "function has no derivative for a varying zeroDerivative input"
+                                   : why;
+            return false;
+        }
+        call_derivative_[id] = alt;
+        out.clear();
         for (std::size_t i = 0; i < ch.size(); ++i)
-            if (i < fd.derivative_input.size() && fd.derivative_input[i] >= 0)
-                out.push_back(ch[i]);
+            if (takes_derivative(*alt, i)) out.push_back(ch[i]);
         return true;
     }
     }
@@ -212,11 +256,10 @@ NodeId Differentiator::derive(NodeId id) {
         return kNoNode;
     }
     case Kind::Call: {
-        const FunctionDerivative& fd = *function_derivatives_.at(n.function);
+        const FunctionDerivative& fd = *call_derivative_.at(id);
         bool all_zero = true;
         for (std::size_t i = 0; i < ch.size(); ++i)
-            if (i < fd.derivative_input.size() && fd.derivative_input[i] >= 0)
-                all_zero = all_zero && is_zero(der(ch[i]));
+            if (takes_derivative(fd, i)) all_zero = all_zero && is_zero(der(ch[i]));
         if (all_zero) return d_.zero();
         if (n.output < 0 || static_cast<std::size_t>(n.output) >= fd.output_of.size()) {
             failure_ = "derivative of a function call: output out of range";

@@ -8,11 +8,13 @@
 // ds), comparisons and logic are not differentiated (a Boolean has no derivative; differentiating
 // one is a failure reported to the caller), pre(x) has derivative 0 when x is discrete and is a
 // failure otherwise. Chain rule through user functions via a FunctionDerivative (derived function
-// or `derivative` annotation, see function_derivative.hpp).
+// or `derivative` annotation, see function_derivative.hpp); an annotation's `zeroDerivative`
+// input whose argument varies makes the call use the derived algorithm instead (or fail).
 #pragma once
 
 #include "lang/symbolic/dag.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -45,6 +47,19 @@ public:
     virtual const FunctionDerivative* function_derivative(std::int32_t f, std::string& why) = 0;
     /// Is symbol s discrete (so pre(s) and s are constant between events)?
     virtual bool is_discrete(std::int32_t s) const = 0;
+
+    /// Is function_derivative(f) valid only while f's input k does not vary (a `zeroDerivative`
+    /// input of its annotation, derivative_input[k] == -1)? The chain rule then differentiates
+    /// argument k too, and if it varies asks function_derivative_for_call instead.
+    /// The default (no such input) suits rules whose functions have no annotations; rules built
+    /// on a FunctionDeriver override it and function_derivative_for_call by forwarding to it.
+    virtual bool needs_zero_derivative(std::int32_t /*f*/, std::size_t /*k*/) { return false; }
+    /// The derivative to call for one call of f whose inputs with a non-zero derivative are
+    /// marked in `nonzero` (FunctionDeriver::derive_for_call), or nullptr with the reason.
+    virtual const FunctionDerivative* function_derivative_for_call(
+        std::int32_t f, const std::vector<bool>& /*nonzero*/, std::string& why) {
+        return function_derivative(f, why);
+    }
 };
 
 /// Outcome of a differentiation: the derivative node, or kNoNode with a reason naming what
