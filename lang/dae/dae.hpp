@@ -88,7 +88,9 @@ struct Dae {
     std::vector<Role> roles;      ///< by symbol
     std::vector<Alias> aliases;
     std::vector<std::int32_t> states;       ///< by IDA order
-    std::vector<std::int32_t> derivatives;  ///< derivatives[i] = der(states[i])
+    /// derivatives[i] = der(states[i]); when der(x) is itself a state (a second-order state),
+    /// a symbol `$der(x)` of its own with the equation `$der(x) = der(x)` in `equations`.
+    std::vector<std::int32_t> derivatives;
     /// der(v) of model variables v that index reduction made algebraic (v is no state then);
     /// the higher derivatives it created (der(der(x))) have role DummyDerivative too but are
     /// not listed here.
