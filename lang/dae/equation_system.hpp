@@ -55,14 +55,24 @@ struct ScalarEquation {
     std::int32_t order = 0;           ///< how often the source equation was differentiated
 };
 
-/// A when-equation: at the event of branch k (its condition becoming true), the assignments and
-/// reinits of branch k happen (the first true branch wins, Modelica 8.3.5).
+/// `terminate(message)` in a when-clause: the simulation ends successfully after the event.
+struct Termination {
+    NodeId condition = symbolic::kNoNode;  ///< within its branch (an enclosing if); kNoNode = always
+    flat::ExprPtr message;                 ///< kept as a flat expression (strings are not in the DAG)
+    Span span;
+};
+
+/// A when-equation or when-statement: at the event of branch k (its condition becoming true),
+/// the assignments and reinits of branch k happen (the first true branch wins, Modelica 8.3.5).
+/// A when-statement's assignments are already in closed form: a value never refers to a variable
+/// the same branch assigned before (those are substituted), only to pre() values and to others.
 struct WhenClause {
     struct Branch {
         NodeId condition = symbolic::kNoNode;
         std::vector<std::pair<std::int32_t, NodeId>> assignments;  ///< symbol := value
         std::vector<std::pair<std::int32_t, NodeId>> reinits;      ///< state := value
         std::vector<Span> spans;  ///< of each assignment, then each reinit
+        std::vector<Termination> terminations;  ///< terminate() when the branch fires
     };
     std::vector<Branch> branches;
     bool initial = false;  ///< a `when initial()` clause (also evaluated at initialization)

@@ -100,9 +100,18 @@ bool contains_initial(const symbolic::Dag& dag, NodeId n) {
 }  // namespace
 
 void Lowerer::mark_when_assigned() {
-    for (const auto& eq : system.model.equations)
+    std::vector<std::int32_t> targets;
+    for (const auto& eq : system.model.equations) {
         if (eq.kind == flat::EquationKind::When)
             for (const auto& b : eq.branches) mark_when_body(b.body, assigned_in_when);
+        if (eq.kind != flat::EquationKind::Algorithm) continue;
+        for (const auto& s : eq.statements)  // when-statements are top-level (11.2.7)
+            if (s.kind == flat::StatementKind::When)
+                for (const auto& b : s.branches) statement_targets(b.body, targets);
+    }
+    for (std::int32_t v : targets)
+        if (v >= 0 && static_cast<std::size_t>(v) < assigned_in_when.size())
+            assigned_in_when[static_cast<std::size_t>(v)] = 1;
 }
 
 // ---- equations and if-equations --------------------------------------------------------------
@@ -114,6 +123,27 @@ bool Lowerer::residuals(const flat::Equation& eq, std::vector<NodeId>& out, Node
         if (!eq.lhs || !eq.rhs) return false;
         if (eq.lhs->kind == ExprKind::Tuple) {
             const flat::Expr& call = *eq.rhs;
+            if (call.kind == ExprKind::Constant && !eq.lhs->args.empty()) {
+                // the flattener folded a call of constant arguments to its first output
+                bool first_only = eq.lhs->args[0] != nullptr;
+                for (std::size_t k = 1; k < eq.lhs->args.size(); ++k)
+                    first_only = first_only && !eq.lhs->args[k];
+                if (first_only) {
+                    LoweredValue l, r;
+                    if (!value(*eq.lhs->args[0], l) || !value(call, r)) return false;
+                    if (l.elements.size() != r.elements.size()) {
+                        unsupported(eq.span, "unsupported: the sides of the tuple equation have "
+                                             "different sizes");
+                        return false;
+                    }
+                    for (std::size_t j = 0; j < l.elements.size(); ++j)
+                        out.push_back(dag.sub(l.elements[j], r.elements[j]));
+                    return true;
+                }
+                unsupported(eq.span, "unsupported: a tuple equation whose function call was folded "
+                                     "to one value before lowering (its other outputs are lost)");
+                return false;
+            }
             if (call.kind != ExprKind::Call || call.builtin != flat::Builtin::None) {
                 unsupported(eq.span, "unsupported: a tuple equation whose right side is not a "
                                      "function call");
@@ -143,18 +173,26 @@ bool Lowerer::residuals(const flat::Equation& eq, std::vector<NodeId>& out, Node
             }
             return true;
         }
-        if (auto t = type_of(*eq.lhs)) {
-            if (t->scalar == flat::ScalarType::String) {
-                unsupported(eq.span, "unsupported: an equation between String values");
-                return false;
-            }
-            if (t->scalar == flat::ScalarType::Boolean && eq.lhs->kind != ExprKind::Var &&
-                eq.rhs->kind != ExprKind::Var) {
+        if (string_valued(*eq.lhs) || string_valued(*eq.rhs)) {
+            // the Strings known at compile time were folded before (lower_strings.cpp)
+            std::string name = runtime_string(*eq.lhs);
+            if (name.empty()) name = runtime_string(*eq.rhs);
+            unsupported(eq.span, name.empty()
+                                     ? std::string("unsupported: an equation between String "
+                                                   "values")
+                                     : fmt::format("unsupported: the String variable `{}` "
+                                                   "changes at run time (its value is not known "
+                                                   "at compile time)",
+                                                   name));
+            return false;
+        }
+        // (typing only when needed: a variable on either side makes it an assignment)
+        if (eq.lhs->kind != ExprKind::Var && eq.rhs->kind != ExprKind::Var)
+            if (auto t = type_of(*eq.lhs); t && t->scalar == flat::ScalarType::Boolean) {
                 diags.error("R002", eq.span,
                             "a Boolean equation must give a variable its value (`b = ...`)");
                 return false;
             }
-        }
         LoweredValue l, r;
         if (!value(*eq.lhs, l) || !value(*eq.rhs, r)) return false;
         if (l.elements.size() != r.elements.size()) {
@@ -232,7 +270,7 @@ bool Lowerer::residuals(const flat::Equation& eq, std::vector<NodeId>& out, Node
         return true;
     }
     case flat::EquationKind::Terminate:
-        unsupported(eq.span, "unsupported: `terminate`");
+        unsupported(eq.span, "unsupported: `terminate` outside a when-equation");
         return false;
     case flat::EquationKind::When:
         unsupported(eq.span, "unsupported: a when-equation inside an if-equation");
@@ -255,9 +293,57 @@ namespace {
 struct WhenActions {
     std::vector<std::pair<std::int32_t, NodeId>> assignments, reinits;
     std::vector<syntax::Span> assignment_spans, reinit_spans;
+    std::vector<Termination> terminations;
 };
 
+/// `a and b` where kNoNode stands for true.
+NodeId both(symbolic::Dag& dag, NodeId a, NodeId b) {
+    if (a == kNoNode) return b;
+    if (b == kNoNode) return a;
+    NodeId ops[] = {a, b};
+    return dag.logical_and(ops);
+}
+
 }  // namespace
+
+NodeId Lowerer::when_condition(const flat::ExprPtr& c) {
+    symbolic::Dag& dag = system.dag;
+    if (c->kind != ExprKind::Array) return scalar(*c);
+    std::vector<NodeId> any;
+    for (const auto& el : expr::array_elements(c)) {
+        NodeId x = scalar(*el);
+        if (x == kNoNode) return kNoNode;
+        if (!is_instant(dag, x)) x = dag.event(symbolic::EventOp::Edge, std::span(&x, 1));
+        any.push_back(x);
+    }
+    return dag.logical_or(any);
+}
+
+NodeId Lowerer::fired(NodeId condition) {
+    symbolic::Dag& dag = system.dag;
+    bool instant = is_instant(dag, condition);
+    if (!instant && dag.node(condition).kind == symbolic::Kind::Or) {
+        instant = true;
+        for (NodeId c : dag.children(condition)) instant = instant && is_instant(dag, c);
+    }
+    return instant ? condition : dag.event(symbolic::EventOp::Edge, std::span(&condition, 1));
+}
+
+bool Lowerer::is_initial_condition(NodeId condition) const {
+    return contains_initial(system.dag, condition);
+}
+
+void Lowerer::add_guarded_assertion(const flat::Expr& condition, const flat::ExprPtr& message,
+                                    const flat::ExprPtr& level, syntax::Span span, NodeId guard) {
+    symbolic::Dag& dag = system.dag;
+    NodeId c = scalar(condition);
+    if (c == kNoNode) return;
+    if (guard != kNoNode) {
+        NodeId ops[] = {dag.logical_not(guard), c};
+        c = dag.logical_or(ops);
+    }
+    system.assertions.push_back(Assertion{c, message, level, span});
+}
 
 void Lowerer::lower_when(const flat::Equation& eq) {
     symbolic::Dag& dag = system.dag;
@@ -277,9 +363,11 @@ void Lowerer::lower_when(const flat::Equation& eq) {
         return s;
     };
     // the body of a branch; recursion only over nested if-equations (bounded by the parser's
-    // nesting limit)
-    std::function<bool(const std::vector<flat::Equation>&, WhenActions&)> body =
-        [&](const std::vector<flat::Equation>& eqs, WhenActions& act) -> bool {
+    // nesting limit). `fired`: the branch fires; `inner`: the enclosing if-branches are active
+    // (kNoNode = true).
+    NodeId fired_now = kNoNode;
+    std::function<bool(const std::vector<flat::Equation>&, WhenActions&, NodeId)> body =
+        [&](const std::vector<flat::Equation>& eqs, WhenActions& act, NodeId inner) -> bool {
         for (const auto& q : eqs) {
             switch (q.kind) {
             case flat::EquationKind::Equal: {
@@ -336,6 +424,7 @@ void Lowerer::lower_when(const flat::Equation& eq) {
                 std::vector<NodeId> conds;
                 std::vector<WhenActions> branches;
                 bool has_else = false;
+                NodeId none_before = kNoNode;  // no earlier if-branch was taken
                 for (const auto& b : q.branches) {
                     NodeId c = kNoNode;
                     if (b.condition) {
@@ -345,10 +434,14 @@ void Lowerer::lower_when(const flat::Equation& eq) {
                         has_else = true;
                     }
                     WhenActions a;
-                    if (!body(b.body, a)) return false;
+                    if (!body(b.body, a, both(dag, inner, both(dag, none_before, c))))
+                        return false;
                     conds.push_back(c);
+                    for (auto& t : a.terminations) act.terminations.push_back(std::move(t));
+                    a.terminations.clear();
                     branches.push_back(std::move(a));
                     if (!b.condition) break;
+                    none_before = both(dag, none_before, dag.logical_not(c));
                 }
                 if (!has_else) {
                     conds.push_back(kNoNode);
@@ -388,11 +481,14 @@ void Lowerer::lower_when(const flat::Equation& eq) {
                 break;
             }
             case flat::EquationKind::Assert:
-                unsupported(q.span, "unsupported: `assert` in a when-equation");
-                return false;
+                // checked at the event only: `not (fired and inner) or condition`
+                if (!q.lhs) return false;
+                add_guarded_assertion(*q.lhs, q.rhs, q.level, q.span,
+                                      both(dag, fired_now, inner));
+                break;
             case flat::EquationKind::Terminate:
-                unsupported(q.span, "unsupported: `terminate`");
-                return false;
+                act.terminations.push_back(Termination{inner, q.rhs, q.span});
+                break;
             case flat::EquationKind::When:
             case flat::EquationKind::Algorithm:
                 unsupported(q.span, "unsupported: this construct in a when-equation");
@@ -404,24 +500,17 @@ void Lowerer::lower_when(const flat::Equation& eq) {
 
     WhenClause clause;
     clause.span = eq.span;
+    NodeId none_fired = kNoNode;  // no earlier branch fires
     for (const auto& b : eq.branches) {
         if (!b.condition) continue;
         WhenClause::Branch out;
-        if (b.condition->kind == ExprKind::Array) {
-            std::vector<NodeId> any;
-            for (const auto& el : expr::array_elements(b.condition)) {
-                NodeId c = scalar(*el);
-                if (c == kNoNode) return;
-                if (!is_instant(dag, c)) c = dag.event(symbolic::EventOp::Edge, std::span(&c, 1));
-                any.push_back(c);
-            }
-            out.condition = dag.logical_or(any);
-        } else {
-            out.condition = scalar(*b.condition);
-        }
+        out.condition = when_condition(b.condition);
         if (out.condition == kNoNode) return;
+        // the branch fires at its condition's instant unless an earlier branch does
+        fired_now = both(dag, fired(out.condition), none_fired);
+        none_fired = both(dag, none_fired, dag.logical_not(fired(out.condition)));
         WhenActions act;
-        if (!body(b.body, act)) {
+        if (!body(b.body, act, kNoNode)) {
             ok = false;
             continue;
         }
@@ -429,6 +518,7 @@ void Lowerer::lower_when(const flat::Equation& eq) {
         out.reinits = std::move(act.reinits);
         out.spans = std::move(act.assignment_spans);
         out.spans.insert(out.spans.end(), act.reinit_spans.begin(), act.reinit_spans.end());
+        out.terminations = std::move(act.terminations);
         clause.branches.push_back(std::move(out));
     }
     if (!ok || clause.branches.empty()) return;
@@ -441,6 +531,7 @@ void Lowerer::lower_when(const flat::Equation& eq) {
 void Lowerer::lower_equations() {
     const auto& eqs = system.model.equations;
     for (std::size_t i = 0; i < eqs.size(); ++i) {
+        if (folded_equations[i]) continue;
         const flat::Equation& eq = eqs[i];
         const auto source = static_cast<std::int32_t>(i);
         auto& target = eq.initial ? system.initial_equations : system.equations;
@@ -488,6 +579,7 @@ std::optional<EquationSystem> lower(flat::FlatModel model, syntax::Diagnostics& 
         detail::Lowerer low(system, diags);
         low.mark_when_assigned();
         if (!low.make_symbols()) return std::nullopt;
+        low.fold_strings();
         low.lower_equations();
     }
     if (diags.error_count() != before) return std::nullopt;

@@ -9,12 +9,22 @@
 //
 // Modelica 11.1.2: at the start of the section an assigned variable holds its start value if it
 // is continuous, its pre value if discrete. The synthesized outputs start from those (the pre
-// value as an extra input). Left out, with R005 / R001: when-statements (an algorithm is one
-// call here, evaluated continuously), and assignments to subscripted elements with run-time
+// value as an extra input). An array target `{x[1], x[2]} := f(...)` (what scalarization makes
+// of `x := f(...)`) goes through a protected array local of the function: `tmp := f(...);
+// x[1] := tmp[1]; ...`.
+//
+// Top-level when-statements become when-clauses (lower_when_statement.cpp); the other
+// statements of the section are lowered as above, or, if they assign nothing (asserts,
+// if-statements of asserts, empty ones), become assertions. Left out (R001): a section in which
+// a statement reads a variable before a when-statement further down assigns it (or a
+// when-statement one that a later ordinary statement assigns), since the value it sees is the
+// pre/start value, not the current one; a variable assigned both inside and outside
+// when-statements (or in two of them); assignments to subscripted elements with run-time
 // subscripts (the target set would not be known statically).
 #include "lang/dae/lower_context.hpp"
 
 #include "lang/expr/builder.hpp"
+#include "lang/expr/scalarize.hpp"
 
 #include <fmt/format.h>
 
@@ -40,6 +50,28 @@ bool is_dynamic(const flat::Expr& e) {
     case flat::Builtin::Terminal:
     case flat::Builtin::Delay: return true;
     default: return false;
+    }
+}
+
+/// Flat variables `e` reads (not inside pre(), whose value is the same wherever it is read).
+void read_variables(const flat::Expr* e, std::vector<std::int32_t>& out) {
+    if (!e) return;
+    if (e->kind == ExprKind::Var) out.push_back(e->index);
+    if (e->kind == ExprKind::Call && e->builtin == flat::Builtin::Pre) return;
+    for (const auto& a : e->args) read_variables(a.get(), out);
+}
+
+void statement_reads(const std::vector<flat::Statement>& body, std::vector<std::int32_t>& out) {
+    for (const auto& s : body) {
+        if (s.kind != flat::StatementKind::Assign) read_variables(s.lhs.get(), out);
+        read_variables(s.rhs.get(), out);
+        read_variables(s.message.get(), out);
+        read_variables(s.level.get(), out);
+        statement_reads(s.body, out);
+        for (const auto& b : s.branches) {
+            read_variables(b.condition.get(), out);
+            statement_reads(b.body, out);
+        }
     }
 }
 
@@ -121,12 +153,62 @@ public:
         for (const auto& a : e->args) args.push_back(rewrite(a));
         return expr::with_args(*e, std::move(args));
     }
+    /// Protected array locals for array targets, after the inputs and outputs.
+    struct Temporary {
+        flat::ScalarType type = flat::ScalarType::Real;
+        std::int32_t enum_type = -1;
+        std::vector<std::int64_t> dims;
+    };
+    std::vector<Temporary> temporaries;
+
+    /// An assignment target: an array of variables becomes a temporary, copied into the
+    /// variables' output slots by the statements appended to `after`.
+    flat::ExprPtr rewrite_target(const flat::ExprPtr& t, std::vector<flat::Statement>& after,
+                                 syntax::Span span) {
+        if (!t || t->kind != ExprKind::Array) return rewrite(t);
+        const auto elements = expr::array_elements(t);
+        Temporary tmp;
+        tmp.dims = expr::array_shape(*t);
+        if (!elements.empty() && elements[0]->kind == ExprKind::Var) {
+            const auto& v = low_.system.model.variables[static_cast<std::size_t>(elements[0]->index)];
+            tmp.type = v.type;
+            tmp.enum_type = v.enum_type;
+        }
+        const auto slot = static_cast<std::int32_t>(inputs.size() + assigned.size() + temporaries.size());
+        for (std::size_t j = 0; j < elements.size(); ++j) {
+            std::vector<flat::ExprPtr> subs(tmp.dims.size());
+            std::size_t rest = j;
+            for (std::size_t d = tmp.dims.size(); d-- > 0;) {
+                const auto n = static_cast<std::size_t>(tmp.dims[d]);
+                subs[d] = expr::integer(static_cast<std::int64_t>(rest % n + 1), span);
+                rest /= n;
+            }
+            flat::Statement copy;
+            copy.kind = flat::StatementKind::Assign;
+            copy.span = span;
+            copy.lhs = rewrite(elements[j]);
+            copy.rhs = expr::index(expr::local(slot, span), std::move(subs), span);
+            after.push_back(std::move(copy));
+        }
+        temporaries.push_back(std::move(tmp));
+        return expr::local(slot, span);
+    }
+
     std::vector<flat::Statement> rewrite(const std::vector<flat::Statement>& body) {
         std::vector<flat::Statement> out;
         out.reserve(body.size());
         for (const auto& s : body) {
             flat::Statement r = s;
-            r.lhs = rewrite(s.lhs);
+            std::vector<flat::Statement> after;
+            if (s.kind == flat::StatementKind::Assign && s.lhs && s.lhs->kind == ExprKind::Tuple) {
+                std::vector<flat::ExprPtr> targets;
+                for (const auto& t : s.lhs->args) targets.push_back(rewrite_target(t, after, s.span));
+                r.lhs = expr::tuple(std::move(targets), s.lhs->span);
+            } else if (s.kind == flat::StatementKind::Assign) {
+                r.lhs = rewrite_target(s.lhs, after, s.span);
+            } else {
+                r.lhs = rewrite(s.lhs);
+            }
             r.rhs = rewrite(s.rhs);
             r.message = rewrite(s.message);
             r.level = rewrite(s.level);
@@ -136,6 +218,7 @@ public:
                 b.body = rewrite(b.body);
             }
             out.push_back(std::move(r));
+            for (auto& a : after) out.push_back(std::move(a));
         }
         return out;
     }
@@ -148,7 +231,7 @@ private:
     }
     void target(const flat::ExprPtr& lhs, syntax::Span span) {
         if (!lhs) return;
-        if (lhs->kind == ExprKind::Tuple) {
+        if (lhs->kind == ExprKind::Tuple || lhs->kind == ExprKind::Array) {
             for (const auto& a : lhs->args)
                 if (a) target(a, span);
             return;
@@ -237,33 +320,150 @@ private:
 
 }  // namespace
 
+bool Lowerer::lower_checks(const std::vector<flat::Statement>& body, NodeId guard) {
+    symbolic::Dag& dag = system.dag;
+    for (const auto& s : body) {
+        switch (s.kind) {
+        case flat::StatementKind::Assert:
+            if (!s.rhs) return false;
+            add_guarded_assertion(*s.rhs, s.message, s.level, s.span, guard);
+            break;
+        case flat::StatementKind::If: {
+            NodeId none_before = kNoNode;  // no earlier branch was taken
+            for (const auto& b : s.branches) {
+                NodeId c = kNoNode;
+                if (b.condition) {
+                    c = scalar(*b.condition);
+                    if (c == kNoNode) return false;
+                }
+                std::vector<NodeId> parts;
+                for (NodeId p : {guard, none_before, c})
+                    if (p != kNoNode) parts.push_back(p);
+                if (!lower_checks(b.body, parts.empty() ? kNoNode : dag.logical_and(parts)))
+                    return false;
+                if (!b.condition) break;
+                NodeId nc = dag.logical_not(c);
+                NodeId ops[] = {none_before, nc};
+                none_before = none_before == kNoNode ? nc : dag.logical_and(ops);
+            }
+            break;
+        }
+        case flat::StatementKind::Terminate:
+            unsupported(s.span, "unsupported: `terminate` outside a when-statement");
+            return false;
+        default:
+            unsupported(s.span, "unsupported: an algorithm section that assigns no variable and "
+                                "has statements other than assert and if");
+            return false;
+        }
+    }
+    return true;
+}
+
 void Lowerer::lower_algorithm(const flat::Equation& eq, std::int32_t source,
                               std::vector<ScalarEquation>& out) {
-    if (const flat::Statement* w = find_when(eq.statements)) {
-        diags.error("R005", w->span, "unsupported: when-statement in an algorithm section");
+    const auto& stmts = eq.statements;
+    std::vector<std::size_t> whens;  // positions of the top-level when-statements
+    for (std::size_t i = 0; i < stmts.size(); ++i) {
+        const flat::Statement& s = stmts[i];
+        if (s.kind == flat::StatementKind::When) {
+            whens.push_back(i);
+            continue;
+        }
+        const flat::Statement* w = find_when(s.body);
+        for (const auto& b : s.branches)
+            if (!w) w = find_when(b.body);
+        if (w) {
+            diags.error("R005", w->span,
+                        "a when-statement must not be nested in another statement (Modelica "
+                        "11.2.7)");
+            return;
+        }
+    }
+    if (whens.empty()) {
+        lower_statements(stmts, eq, source, out);
         return;
     }
+    if (eq.initial) {
+        diags.error("R005", stmts[whens[0]].span,
+                    "a when-statement is not allowed in an initial algorithm section");
+        return;
+    }
+    // which statement assigns each variable: one when-statement, or only ordinary statements
+    const auto& vars = system.model.variables;
+    std::unordered_map<std::int32_t, std::size_t> when_owner, first_plain;
+    std::vector<std::int32_t> targets;
+    std::vector<flat::Statement> plain;  // the ordinary statements, in order
+    bool ok = true;
+    for (std::size_t i = 0; i < stmts.size() && ok; ++i) {
+        targets.clear();
+        const bool is_when = stmts[i].kind == flat::StatementKind::When;
+        if (is_when) {
+            for (const auto& b : stmts[i].branches) statement_targets(b.body, targets);
+        } else {
+            statement_targets(std::vector<flat::Statement>{stmts[i]}, targets);
+            plain.push_back(stmts[i]);
+        }
+        for (std::int32_t v : targets) {
+            auto w = when_owner.find(v);
+            auto p = first_plain.find(v);
+            if ((w != when_owner.end() && (!is_when || w->second != i)) ||
+                (is_when && p != first_plain.end())) {
+                unsupported(stmts[i].span,
+                            fmt::format("unsupported: `{}` is assigned {} in one algorithm section",
+                                        vars[static_cast<std::size_t>(v)].name,
+                                        is_when && w != when_owner.end()
+                                            ? "in two when-statements"
+                                            : "both inside and outside a when-statement"));
+                ok = false;
+                break;
+            }
+            if (is_when) when_owner.emplace(v, i);
+            else first_plain.emplace(v, i);
+        }
+    }
+    if (!ok) return;
+    // a read before the statement that assigns the variable would see its pre/start value
+    std::vector<std::int32_t> reads;
+    for (std::size_t i = 0; i < stmts.size() && ok; ++i) {
+        reads.clear();
+        const bool is_when = stmts[i].kind == flat::StatementKind::When;
+        statement_reads(std::vector<flat::Statement>{stmts[i]}, reads);
+        for (std::int32_t v : reads) {
+            const auto& owners = is_when ? first_plain : when_owner;
+            auto o = owners.find(v);
+            if (o != owners.end() && o->second > i) {
+                unsupported(stmts[i].span,
+                            fmt::format("unsupported: `{}` is read here before a later {} of the "
+                                        "same algorithm section assigns it",
+                                        vars[static_cast<std::size_t>(v)].name,
+                                        is_when ? "statement" : "when-statement"));
+                ok = false;
+                break;
+            }
+        }
+    }
+    if (!ok) return;
+    for (std::size_t w : whens) {
+        // variables of this and later when-statements read as pre(v) (a section starts from the
+        // pre values of the discrete variables it assigns); earlier ones as their new values
+        std::vector<std::int32_t> as_pre;
+        for (const auto& [v, owner] : when_owner)
+            if (owner >= w) as_pre.push_back(v);
+        lower_when_statement(stmts[w], as_pre);
+    }
+    if (!plain.empty()) lower_statements(plain, eq, source, out);
+}
+
+void Lowerer::lower_statements(const std::vector<flat::Statement>& stmts, const flat::Equation& eq,
+                               std::int32_t source, std::vector<ScalarEquation>& out) {
     AlgorithmBuilder b(*this);
-    b.collect(eq.statements);
+    b.collect(stmts);
     if (!b.ok) return;
     b.resolve_reads();
     if (b.assigned.empty()) {
-        // nothing computed: only its assertions matter
-        for (const auto& s : eq.statements) {
-            if (s.kind != flat::StatementKind::Assert) {
-                unsupported(s.span, "unsupported: an algorithm section that assigns no variable "
-                                    "and does more than assert");
-                return;
-            }
-            NodeId c = scalar(*s.rhs);
-            if (c == kNoNode) return;
-            if (eq.initial) {  // checked at initialization only: initial() or c
-                NodeId ops[] = {system.dag.event(symbolic::EventOp::Initial, {}), c};
-                ops[0] = system.dag.logical_not(ops[0]);
-                c = system.dag.logical_or(ops);
-            }
-            system.assertions.push_back(Assertion{c, s.message, s.level, s.span});
-        }
+        // nothing computed: only its assertions matter (an initial section's at initialization)
+        lower_checks(stmts, eq.initial ? system.dag.event(symbolic::EventOp::Initial, {}) : kNoNode);
         return;
     }
     b.finish_inputs();
@@ -297,7 +497,17 @@ void Lowerer::lower_algorithm(const flat::Equation& eq, std::int32_t source,
         fn.outputs.push_back(static_cast<std::int32_t>(fn.locals.size()));
         fn.locals.push_back(std::move(v));
     }
-    fn.body = b.rewrite(eq.statements);
+    fn.body = b.rewrite(stmts);
+    for (const auto& t : b.temporaries) {
+        flat::FunctionVar v;
+        v.name = fmt::format("$tmp{}", fn.locals.size());
+        v.type = t.type;
+        v.enum_type = t.enum_type;
+        v.role = flat::FunctionVar::Role::Protected;
+        v.span = eq.span;
+        for (std::int64_t d : t.dims) v.dims.push_back(expr::integer(d));
+        fn.locals.push_back(std::move(v));
+    }
     const auto fi = static_cast<std::int32_t>(system.model.functions.size());
     system.model.functions.push_back(std::move(fn));
 

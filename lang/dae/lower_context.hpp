@@ -5,6 +5,8 @@
 //   attributes.
 // - lower_expr.cpp: flat expressions -> DAG nodes (builtins, user calls, der).
 // - lower_algorithm.cpp: algorithm sections -> synthesized functions.
+// - lower_when_statement.cpp: when-statements of algorithm sections -> when-clauses.
+// - lower_strings.cpp: String unknowns with compile-time values folded like parameters.
 // - lower.cpp: the driver and the equations (equal, if, when, assert).
 //
 // Flat expressions are lowered by recursion over their tree: their depth is bounded by the
@@ -107,9 +109,33 @@ public:
     std::optional<expr::ExprType> type_of(const flat::Expr& e);
 
     // ---- lower_algorithm.cpp
-    /// An algorithm section: a synthesized function and one residual per assigned variable.
+    /// An algorithm section: a synthesized function and one residual per assigned variable
+    /// (its when-statements: when-clauses, its checks without assignments: assertions).
     void lower_algorithm(const flat::Equation& eq, std::int32_t source,
                          std::vector<ScalarEquation>& out);
+    /// Statements that assign nothing (asserts, if-statements of them, empty ones): assertions
+    /// guarded by `guard` (kNoNode = always). False after an error.
+    bool lower_checks(const std::vector<flat::Statement>& body, NodeId guard);
+    /// Ordinary statements of a section (no when-statements) as a synthesized function.
+    void lower_statements(const std::vector<flat::Statement>& stmts, const flat::Equation& eq,
+                          std::int32_t source, std::vector<ScalarEquation>& out);
+
+    // ---- lower_when_statement.cpp
+    /// A top-level when-statement of an algorithm section. `as_pre`: flat variables whose value
+    /// a read sees is their pre() value (assigned by this or a later when-statement).
+    void lower_when_statement(const flat::Statement& s, const std::vector<std::int32_t>& as_pre);
+    /// The flat variables `body` assigns (with repetitions), also inside its branches.
+    static void statement_targets(const std::vector<flat::Statement>& body,
+                                  std::vector<std::int32_t>& out);
+
+    // ---- lower_strings.cpp
+    /// String unknowns given by an equation `s = e` with `e` known at compile time take that
+    /// value (as a folded constant); those equations are marked in `folded_equations`.
+    void fold_strings();
+    /// Whether `e` is String-valued (a cheap syntactic test on what flattening produces).
+    bool string_valued(const flat::Expr& e) const;
+    /// The name of a String variable in `e` not known at compile time ("" if none).
+    std::string runtime_string(const flat::Expr& e) const;
 
     // ---- lower.cpp
     void mark_when_assigned();
@@ -118,6 +144,15 @@ public:
     /// `guard`, kNoNode = always). False after an error.
     bool residuals(const flat::Equation& eq, std::vector<NodeId>& out, NodeId guard);
     void lower_when(const flat::Equation& eq);
+    /// A when condition: a vector `{c1, c2}` fires when any element becomes true.
+    NodeId when_condition(const flat::ExprPtr& c);
+    /// The instant a when condition fires: `edge(c)`, or `c` itself if it is an instant.
+    NodeId fired(NodeId condition);
+    /// Whether a when condition contains initial() (the clause also acts at initialization).
+    bool is_initial_condition(NodeId condition) const;
+    /// assert(condition) checked only while `guard` holds (kNoNode = always).
+    void add_guarded_assertion(const flat::Expr& condition, const flat::ExprPtr& message,
+                               const flat::ExprPtr& level, syntax::Span span, NodeId guard);
 
     /// An R001 error (`unsupported: ...` messages and other constructs that cannot be lowered).
     void unsupported(syntax::Span span, const std::string& what);
@@ -132,6 +167,11 @@ public:
     std::vector<char> assigned_in_when;
     /// For silent Diagnostics (type questions whose failure is not the user's error).
     syntax::SourceManager quiet_sources;
+    /// Values that replace flat variables' symbols while a when-statement branch is lowered:
+    /// what the branch assigned so far, pre(v) for variables it assigns later.
+    std::unordered_map<std::int32_t, NodeId> var_values;
+    /// Flat equations consumed before lower_equations (String values folded).
+    std::vector<char> folded_equations;
 
 private:
     NodeId builtin(const flat::Expr& e);

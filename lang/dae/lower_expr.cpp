@@ -59,10 +59,13 @@ NodeId Lowerer::scalar(const flat::Expr& e) {
             unsupported(e.span, "unsupported: a reference to an unknown variable");
             return kNoNode;
         }
+        if (!var_values.empty())
+            if (auto it = var_values.find(e.index); it != var_values.end()) return it->second;
         std::int32_t s = system.symbol_of_variable[idx];
         if (s >= 0) return dag.symbol(s);
         if (const auto& v = params.value(e.index)) return constant_of(*v, e.span);
-        unsupported(e.span, fmt::format("unsupported: the String variable `{}` in an equation",
+        unsupported(e.span, fmt::format("unsupported: the String variable `{}` changes at run "
+                                        "time (its value is not known at compile time)",
                                         system.model.variables[idx].name));
         return kNoNode;
     }
@@ -83,6 +86,21 @@ NodeId Lowerer::scalar(const flat::Expr& e) {
     }
     case ExprKind::Binary: {
         if (e.args.size() != 2 || !e.args[0] || !e.args[1]) return kNoNode;
+        if (e.op >= flat::Op::Lt && e.op <= flat::Op::Ne &&
+            (string_valued(*e.args[0]) || string_valued(*e.args[1]))) {
+            // Strings are not in the DAG: a comparison of compile-time Strings folds
+            if (auto v = expr::try_evaluate(e, params); v && v->is_scalar())
+                return constant_of(*v, e.span);
+            std::string name = runtime_string(e);
+            unsupported(e.span, name.empty()
+                                    ? std::string("unsupported: a comparison of String values "
+                                                  "not known at compile time")
+                                    : fmt::format("unsupported: the String variable `{}` changes "
+                                                  "at run time (its value is not known at "
+                                                  "compile time)",
+                                                  name));
+            return kNoNode;
+        }
         NodeId a = scalar(*e.args[0]);
         if (a == kNoNode) return kNoNode;
         NodeId b = scalar(*e.args[1]);
@@ -211,6 +229,22 @@ NodeId Lowerer::builtin(const flat::Expr& e) {
     case Builtin::Pre:
     case Builtin::Edge:
     case Builtin::Change: {
+        if (!var_values.empty() && has(0) && e.args[0]->kind == ExprKind::Var) {
+            // in a when-statement: pre(v) is the value before the event even when the branch
+            // assigned v already; edge/change compare the new value with it
+            const std::int32_t v = e.args[0]->index;
+            const std::int32_t s = system.symbol_of_variable[static_cast<std::size_t>(v)];
+            auto it = var_values.find(v);
+            if (s >= 0 && it != var_values.end()) {
+                NodeId sym = dag.symbol(s);
+                NodeId before = dag.event(symbolic::EventOp::Pre, std::span<const NodeId>(&sym, 1));
+                if (e.builtin == Builtin::Pre) return before;
+                if (e.builtin == Builtin::Change)
+                    return dag.compare(symbolic::Cmp::Ne, it->second, before);
+                NodeId ops[] = {it->second, dag.logical_not(before)};
+                return dag.logical_and(ops);
+            }
+        }
         NodeId a = arg(0);
         if (a == kNoNode) return kNoNode;
         if (dag.is_constant(a)) {  // of a folded parameter
@@ -428,7 +462,7 @@ bool Lowerer::value(const flat::Expr& e, LoweredValue& out) {
 
 bool Lowerer::call_arguments(const flat::Expr& call, std::vector<NodeId>& out) {
     // memoized only outside default arguments, where the same call node may see other locals
-    const bool memoize = locals_.empty();
+    const bool memoize = locals_.empty() && var_values.empty();
     if (auto it = call_args_memo_.find(&call); memoize && it != call_args_memo_.end()) {
         out = it->second;
         return true;

@@ -57,6 +57,8 @@ struct Point {
     const dae::EquationSystem& sys;
     std::vector<double> values;
     double time = 0;
+    std::vector<double> pre_values;  ///< pre(x); empty = the current values
+    bool initial = false;            ///< evaluate as at initialization (initial() true)
     explicit Point(const dae::EquationSystem& s) : sys(s), values(s.symbols.size(), 0.0) {}
     Point& set(const std::string& name, double v) {
         auto k = symbol(sys, name);
@@ -64,9 +66,17 @@ struct Point {
         values[static_cast<std::size_t>(k)] = v;
         return *this;
     }
+    Point& set_pre(const std::string& name, double v) {
+        auto k = symbol(sys, name);
+        REQUIRE_MESSAGE(k >= 0, name);
+        if (pre_values.empty()) pre_values = values;
+        pre_values[static_cast<std::size_t>(k)] = v;
+        return *this;
+    }
     double operator()(symbolic::NodeId n) const {
         symbolic::EvalPoint at;
         at.symbols = values;
+        at.pre_symbols = pre_values;
         at.time = time;
         at.call = [this](std::int32_t f, std::span<const double> args) {
             struct Ctx : expr::EvalContext {
@@ -128,7 +138,7 @@ struct Point {
             }
             return offset;
         };
-        return symbolic::evaluate(sys.dag, n, at);
+        return symbolic::evaluate(sys.dag, n, at, initial);
     }
 };
 
@@ -293,9 +303,19 @@ end M;
 )",
                           "M");
     INFO(r.diags);
-    // an assert inside a when-equation is left out (R001)
-    CHECK(!r.sys);
-    CHECK(has(r.diags, "[R001]"));
+    {
+        // an assert inside a when-equation: checked only when its branch fires
+        REQUIRE(r.sys);
+        const auto& s = *r.sys;
+        REQUIRE(s.assertions.size() == 1);
+        Point p(s);
+        p.set("n", 150);
+        CHECK(p(s.assertions[0].condition) == 1.0);  // no event: holds
+        p.initial = true;                            // initial() fires the clause
+        CHECK(p(s.assertions[0].condition) == 0.0);
+        p.set("n", 5);
+        CHECK(p(s.assertions[0].condition) == 1.0);
+    }
 
     r = lower_source(R"(
 model M
@@ -384,24 +404,210 @@ end M;
     }
 }
 
-TEST_CASE("a when-statement in an algorithm is unsupported (R005)") {
+TEST_CASE("when-statements: a when-clause whose later statements see the earlier assignments") {
     auto r = lower_source(R"(
 model M
   Real x;
-  discrete Real y;
+  Real d(start = 0);
+  Real e;
+  Integer k(start = 0);
 equation
   x = time;
 algorithm
   when x > 1 then
-    y := x;
+    d := pre(d) + 1;
+    e := d * 2;
+    if x > 3 then
+      k := pre(k) + 10;
+      e := e + 1;
+    end if;
+  elsewhen x < -1 then
+    k := 7;
   end when;
 end M;
 )",
                           "M");
-    CHECK(r.flattened);
+    INFO(r.diags);
+    REQUIRE(r.sys);
+    const auto& s = *r.sys;
+    CHECK(s.equations.size() == 1);  // x = time; the algorithm is the when-clause only
+    for (const char* v : {"d", "e", "k"})
+        CHECK(s.symbols[static_cast<std::size_t>(symbol(s, v))].kind == dae::SymbolKind::Discrete);
+    REQUIRE(s.whens.size() == 1);
+    const auto& w = s.whens[0];
+    REQUIRE(w.branches.size() == 2);
+    const auto& b0 = w.branches[0];
+    REQUIRE(b0.assignments.size() == 3);
+    CHECK(b0.assignments[0].first == symbol(s, "d"));
+    CHECK(b0.assignments[1].first == symbol(s, "e"));
+    CHECK(b0.assignments[2].first == symbol(s, "k"));
+    CHECK(b0.spans.size() == 3);
+    // the values are closed forms over pre() and x: the current d, e, k do not matter
+    for (double x : {2.0, 4.0}) {
+        Point p(s);
+        p.set("x", x).set("d", 100).set("e", -50).set("k", 33);
+        p.set_pre("d", 5).set_pre("k", 2);
+        const double d = 5 + 1, e = d * 2 + (x > 3 ? 1 : 0), k = x > 3 ? 2 + 10 : 2;
+        CHECK(p(b0.assignments[0].second) == doctest::Approx(d));
+        CHECK(p(b0.assignments[1].second) == doctest::Approx(e));
+        CHECK(p(b0.assignments[2].second) == doctest::Approx(k));
+        CHECK(p(b0.condition) == 1.0);
+    }
+    REQUIRE(w.branches[1].assignments.size() == 1);
+    CHECK(w.branches[1].assignments[0].first == symbol(s, "k"));
+    CHECK(Point(s)(w.branches[1].assignments[0].second) == 7.0);
+}
+
+TEST_CASE("when-statements: vector conditions, several in one section, checks after them") {
+    auto r = lower_source(R"(
+model M
+  Real x = 2 * time;
+  Integer n(start = 0, fixed = true);
+  Boolean close(start = false, fixed = true);
+algorithm
+  when {x > 0.1, time > 0.1} then
+    n := pre(n) + 1;
+  end when;
+  when n >= 2 then
+    close := true;
+  elsewhen n >= 1 then
+    close := false;
+    reinit(x, 0);
+  end when;
+  if terminal() then
+    assert(n == 3, "count");
+  end if;
+end M;
+)",
+                          "M");
+    INFO(r.diags);
+    REQUIRE(r.sys);
+    const auto& s = *r.sys;
+    REQUIRE(s.whens.size() == 2);
+    CHECK(s.dag.node(s.whens[0].branches[0].condition).kind == symbolic::Kind::Or);
+    // the second when-statement reads the n the first one may just have assigned
+    Point p(s);
+    p.set("n", 2).set_pre("n", 1);
+    CHECK(p(s.whens[1].branches[0].condition) == 1.0);
+    CHECK(s.whens[1].branches[1].reinits.size() == 1);
+    // the if-statement of asserts: an assertion guarded by terminal()
+    REQUIRE(s.assertions.size() == 1);
+    CHECK(p(s.assertions[0].condition) == 1.0);  // not terminal: holds
+
+    // a variable of two when-statements, and a read before the when-statement that assigns it
+    r = lower_source(R"(
+model M
+  discrete Real y;
+algorithm
+  when time > 1 then
+    y := 1;
+  end when;
+  when time > 2 then
+    y := 2;
+  end when;
+end M;
+)",
+                     "M");
     CHECK(!r.sys);
-    CHECK(has(r.diags, "[R005]"));
-    CHECK(has(r.diags, "unsupported: when-statement in an algorithm section"));
+    CHECK(has(r.diags, "unsupported: `y` is assigned in two when-statements in one algorithm "
+                       "section [R001]"));
+    r = lower_source(R"(
+model M
+  discrete Real y;
+  Real z;
+algorithm
+  z := 2 * y;
+  when time > 1 then
+    y := 1;
+  end when;
+end M;
+)",
+                     "M");
+    CHECK(!r.sys);
+    CHECK(has(r.diags, "unsupported: `y` is read here before a later when-statement of the same "
+                       "algorithm section assigns it [R001]"));
+    r = lower_source(R"(
+model M
+  discrete Real y;
+algorithm
+  when time > 1 then
+    when time > 2 then
+      y := 1;
+    end when;
+  end when;
+end M;
+)",
+                     "M");
+    CHECK(!r.sys);
+}
+
+TEST_CASE("terminate in when-equations and when-statements; assert-only algorithms") {
+    auto r = lower_source(R"(
+model M
+  Real x(start = 0, fixed = true);
+  Real y(start = 1, fixed = true);
+equation
+  der(x) = y;
+  der(y) = -x;
+  when y < 0 then
+    terminate("ground");
+  end when;
+algorithm
+  when x > 0.5 then
+    if x > 2 then
+      terminate("far");
+    end if;
+  end when;
+end M;
+)",
+                          "M");
+    INFO(r.diags);
+    REQUIRE(r.sys);
+    const auto& s = *r.sys;
+    REQUIRE(s.whens.size() == 2);
+    REQUIRE(s.whens[0].branches[0].terminations.size() == 1);
+    const auto& t0 = s.whens[0].branches[0].terminations[0];
+    CHECK(t0.condition == symbolic::kNoNode);
+    REQUIRE(t0.message);
+    CHECK(t0.span.valid());
+    REQUIRE(s.whens[1].branches[0].terminations.size() == 1);
+    const auto& t1 = s.whens[1].branches[0].terminations[0];
+    REQUIRE(t1.condition != symbolic::kNoNode);
+    Point p(s);
+    p.set("x", 3);
+    CHECK(p(t1.condition) == 1.0);
+    p.set("x", 1);
+    CHECK(p(t1.condition) == 0.0);
+
+    // an algorithm that assigns nothing: empty branches and guarded asserts
+    r = lower_source(R"(
+model M
+  Real x = time;
+  parameter Integer i = 4;
+algorithm
+  if i == 4 then
+  end if;
+  assert(x > -1, "low");
+  if x > 5 then
+    assert(x < 10, "high");
+  elseif x < 0 then
+  else
+    assert(x < 4, "mid");
+  end if;
+end M;
+)",
+                     "M");
+    INFO(r.diags);
+    REQUIRE(r.sys);
+    REQUIRE(r.sys->assertions.size() == 3);
+    Point q(*r.sys);
+    const auto& as = r.sys->assertions;
+    for (double x : {-0.5, 3.0, 4.5, 7.0, 12.0}) {
+        q.set("x", x);
+        CHECK(q(as[0].condition) == (x > -1 ? 1.0 : 0.0));
+        CHECK(q(as[1].condition) == (x > 5 && !(x < 10) ? 0.0 : 1.0));
+        CHECK(q(as[2].condition) == (x <= 5 && x >= 0 && !(x < 4) ? 0.0 : 1.0));
+    }
 }
 
 TEST_CASE("function calls: array arguments become Array nodes, array outputs one Call each") {
@@ -520,7 +726,7 @@ end M;
     CHECK(has(r.diags, "[R003]"));
 }
 
-TEST_CASE("errors: when-equation target not a variable (R004), terminate (R001)") {
+TEST_CASE("errors: when-equation target not a variable (R004), terminate outside when (R001)") {
     auto r = lower_source(R"(
 model M
   Real x;
@@ -542,16 +748,16 @@ model M
   Real x;
 equation
   x = time;
-  when x > 1 then
+algorithm
+  if x > 1 then
     terminate("done");
-  end when;
+  end if;
 end M;
 )",
                      "M");
     CHECK(r.flattened);
     CHECK(!r.sys);
-    CHECK(has(r.diags, "[R001]"));
-    CHECK(has(r.diags, "unsupported: `terminate`"));
+    CHECK(has(r.diags, "unsupported: `terminate` outside a when-statement [R001]"));
 }
 
 TEST_CASE("der of an expression that cannot be differentiated (R006)") {
@@ -609,4 +815,119 @@ end M;
                        << sys->equations.size() << " equations");
     CHECK(sys->equations.size() == 10000);
     CHECK(sys->symbols.size() == 10000 + 9999);  // x[i] and der(x[1..n-1])
+}
+
+TEST_CASE("Strings known at compile time fold; one that changes at run time is R001") {
+    auto r = lower_source(R"(
+model M
+  parameter String p = "ab";
+  String u;
+  String t;
+  String s = p + "c";
+  Real x;
+equation
+  u = t + "!";
+  t = s + "d";
+  x = time;
+  assert(t == "abcd", "t");
+  assert(u <> "abcd!", "u");
+end M;
+)",
+                          "M");
+    INFO(r.diags);
+    REQUIRE(r.sys);
+    const auto& s = *r.sys;
+    CHECK(s.equations.size() == 1);  // x = time
+    for (const char* v : {"u", "t", "s"}) CHECK(symbol(s, v) < 0);
+    std::map<std::string, std::string> folded;
+    for (const auto& pv : s.parameters)
+        if (pv.value.type == flat::ScalarType::String)
+            folded[s.model.variables[static_cast<std::size_t>(pv.flat_variable)].name] =
+                pv.value.strings.at(0);
+    CHECK(folded["s"] == "abc");
+    CHECK(folded["t"] == "abcd");
+    CHECK(folded["u"] == "abcd!");
+    REQUIRE(s.assertions.size() == 2);
+    CHECK(s.dag.is_constant(s.assertions[0].condition));
+    CHECK(Point(s)(s.assertions[0].condition) == 1.0);
+    CHECK(Point(s)(s.assertions[1].condition) == 0.0);
+
+    r = lower_source(R"(
+model M
+  Real x = time;
+  String label;
+equation
+  label = String(x);
+end M;
+)",
+                     "M");
+    CHECK(r.flattened);
+    CHECK(!r.sys);
+    CHECK(has(r.diags, "unsupported: the String variable `label` changes at run time (its value "
+                       "is not known at compile time) [R001]"));
+}
+
+TEST_CASE("algorithms: an array target goes through a temporary of the synthesized function") {
+    auto r = lower_source(R"(
+function join
+  input Integer a[:];
+  input Integer b[:];
+  output Integer r[size(a, 1) + size(b, 1)];
+algorithm
+  r := cat(1, a, b);
+end join;
+model M
+  Integer a[2];
+  Integer b[1];
+  Integer x[3];
+equation
+  a[1] = 1;
+  a[2] = 2;
+  b[1] = 7;
+algorithm
+  x := join(a, b);
+end M;
+)",
+                          "M");
+    INFO(r.diags);
+    REQUIRE(r.sys);
+    const auto& s = *r.sys;
+    REQUIRE(s.equations.size() == 6);
+    Point p(s);
+    p.set("a[1]", 1).set("a[2]", 2).set("b[1]", 7);
+    const double want[] = {1, 2, 7};
+    for (int k = 0; k < 3; ++k) {
+        // residual x[k] - $algorithm(...)[k] with x = 0
+        INFO(k);
+        CHECK(p(s.equations[static_cast<std::size_t>(3 + k)].residual) == doctest::Approx(-want[k]));
+    }
+}
+
+TEST_CASE("tuple equations the flattener folded to a constant") {
+    // `(x, ) = f(2)` keeps only the first output: x = 4
+    auto r = lower_source(R"(
+function f
+  input Real u;
+  output Real a;
+  output Real b;
+algorithm
+  a := 2 * u;
+  b := 3 * u;
+end f;
+model M
+  Real x;
+  Real y;
+equation
+  (x, ) = f(2);
+  y = time;
+end M;
+)",
+                          "M");
+    INFO(r.diags);
+    REQUIRE(r.sys);
+    Point p(*r.sys);
+    p.set("x", 4);
+    CHECK(p(r.sys->equations[0].residual) == doctest::Approx(0.0));
+    p.set("x", 5);
+    CHECK(p(r.sys->equations[0].residual) == doctest::Approx(1.0));
 }
