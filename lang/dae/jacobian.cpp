@@ -5,10 +5,13 @@
 // sparse derivative with respect to the components (seeds), so the cost is the size of the
 // assignments times the number of components each depends on (no pass over all rows x columns).
 //
-// Left out: derivatives through the solution of a Linear block (z = A^-1 b has no DAG form), and
+// Derivatives through a Linear block with a constant matrix use A^-1, computed here. Left out:
+// derivatives through other Linear blocks (z = A^-1 b has no DAG form), and
 // derivatives that would grow past kMaxDerivativeSize (long chains of products, see
 // chain_rule); entries reached that way are marked `numeric` for the runtime to approximate.
 #include "lang/dae/reduce_internal.hpp"
+
+#include <Eigen/Dense>
 
 #include <algorithm>
 
@@ -82,6 +85,7 @@ public:
 
     // A Linear block: its unknowns depend on everything its equations depend on, numerically.
     void linear_block(const Block& b) {
+        if (constant_linear_block(b)) return;
         SeedSet numeric;
         auto add = [&](NodeId value) {
             symbols_.clear();
@@ -101,6 +105,61 @@ public:
     }
 
 private:
+    // A Linear block with a constant matrix A (the common case: circuits, rigid couplings):
+    // A z + r0(p) = 0 gives dz = -A^-1 dr0, where dr0 is the residuals' derivative with z held
+    // fixed (through the inner assignments); A^-1 is computed now. Larger blocks, or matrices
+    // that depend on parameters, are left numeric (A^-1 has no DAG form).
+    bool constant_linear_block(const Block& b) {
+        symbolic::Dag& dag = dae_.system.dag;
+        const std::size_t n = b.tearing.size();
+        if (n == 0 || n > kMaxConstantInverse) return false;
+        Eigen::MatrixXd a(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t j = 0; j < n; ++j) {
+                auto v = dag.constant_value(b.matrix[i * n + j]);
+                if (!v) return false;
+                a(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = *v;
+            }
+        Eigen::FullPivLU<Eigen::MatrixXd> lu(a);
+        if (!lu.isInvertible()) return false;
+        const Eigen::MatrixXd inverse = lu.inverse();
+        for (std::int32_t z : b.tearing) {
+            d_[static_cast<std::size_t>(z)].clear();
+            numeric_[static_cast<std::size_t>(z)].clear();
+        }
+        for (const Assignment& as : b.inner) assign(as.symbol, as.value);
+        std::vector<std::pair<SparseDerivative, SeedSet>> dr;
+        for (NodeId r : b.residuals) dr.push_back(of(r));
+        for (std::size_t j = 0; j < n; ++j) {
+            SparseDerivative terms;
+            SeedSet numeric;
+            for (std::size_t k = 0; k < n; ++k) {
+                const double c = -inverse(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(k));
+                if (c == 0.0) continue;
+                for (const auto& [seed, node] : dr[k].first)
+                    terms.emplace_back(seed, dag.mul(dag.constant(c), node));
+                merge_into(numeric, dr[k].second);
+            }
+            std::stable_sort(terms.begin(), terms.end(),
+                             [](const auto& x, const auto& y) { return x.first < y.first; });
+            SparseDerivative dz;
+            for (std::size_t i = 0; i < terms.size();) {
+                std::size_t e = i + 1;
+                std::vector<NodeId> parts{terms[i].second};
+                while (e < terms.size() && terms[e].first == terms[i].first) parts.push_back(terms[e++].second);
+                NodeId sum = parts.size() == 1 ? parts[0] : dag.add(parts);
+                if (auto v = dag.constant_value(sum); !(v && *v == 0.0)) dz.emplace_back(terms[i].first, sum);
+                i = e;
+            }
+            d_[static_cast<std::size_t>(b.tearing[j])] = std::move(dz);
+            numeric_[static_cast<std::size_t>(b.tearing[j])] = std::move(numeric);
+        }
+        // The inner assignments again, now with the tearing variables' derivatives.
+        for (const Assignment& as : b.inner) assign(as.symbol, as.value);
+        return true;
+    }
+    static constexpr std::size_t kMaxConstantInverse = 32;
+
     Dae& dae_;
     ReductionRules& rules_;
     std::vector<SparseDerivative> d_;

@@ -54,6 +54,13 @@ end Lin;
     CHECK(ev.get(r.symbol("c")) == doctest::Approx(0.76));
     CHECK(ev.get(r.symbol("a")) == doctest::Approx(0.32));
     CHECK(ev.worst_residual() < 1e-12);
+    // The Jacobian through the Linear block (constant matrix): a = 1.6 x - 0.8, so
+    // d(der(x) + sin(a))/dx = 1.6 cos(a).
+    REQUIRE(r.dae->jacobian.size() == 1);
+    const auto& e = r.dae->jacobian[0];
+    CHECK(!e.numeric);
+    REQUIRE(e.d_y != symbolic::kNoNode);
+    CHECK(ev.eval(e.d_y) == doctest::Approx(1.6 * std::cos(0.32)));
 }
 
 TEST_CASE("a dense linear loop is a Linear block with a matrix of its torn size") {
