@@ -7,6 +7,7 @@
 
 #include "lang/symbolic/elementary.hpp"
 #include "lang/symbolic/rebuild.hpp"
+#include "lang/symbolic/small_vector.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -35,14 +36,14 @@ public:
     /// The slot of `base`, and whether it was just added with value `next`.
     std::pair<std::size_t*, bool> find_or_add(NodeId base, std::size_t next) {
         if (many_.empty()) {
-            for (auto& [b, i] : few_)
-                if (b == base) return {&i, false};
-            if (few_.size() < kFew) {
-                few_.emplace_back(base, next);
-                return {&few_.back().second, true};
+            for (std::size_t k = 0; k < few_count_; ++k)
+                if (few_[k].first == base) return {&few_[k].second, false};
+            if (few_count_ < kFew) {
+                few_[few_count_] = {base, next};
+                return {&few_[few_count_++].second, true};
             }
             many_.reserve(2 * kFew);
-            for (auto [b, i] : few_) many_.emplace(b, i);
+            for (std::size_t k = 0; k < few_count_; ++k) many_.emplace(few_[k].first, few_[k].second);
         }
         auto [it, inserted] = many_.emplace(base, next);
         return {&it->second, inserted};
@@ -50,7 +51,8 @@ public:
 
 private:
     static constexpr std::size_t kFew = 16;
-    std::vector<std::pair<NodeId, std::size_t>> few_;
+    std::pair<NodeId, std::size_t> few_[kFew];
+    std::size_t few_count_ = 0;
     std::unordered_map<NodeId, std::size_t> many_;
 };
 
@@ -106,81 +108,89 @@ std::optional<std::pair<double, NodeId>> content_of(Dag& d, NodeId sum) {
 // ---------------------------------------------------------------------------------------------
 // Pool
 
-Dag::Dag() : table_(1024, kNoNode) {
+Dag::Dag() : table_(1024) {
+    nodes_.reserve(256);
+    child_table_.reserve(512);
     zero_ = constant(0);
     one_ = constant(1);
 }
 
-std::size_t Dag::hash_of(NodeId id) const {
-    const Node& n = nodes_[id];
+std::uint32_t Dag::hash_of(const Node& n, std::span<const NodeId> children) const {
     std::size_t h = mix(static_cast<std::size_t>(n.kind), n.op);
-    h = mix(h, std::bit_cast<std::uint64_t>(n.value));
-    h = mix(h, static_cast<std::uint32_t>(n.symbol));
-    h = mix(h, static_cast<std::uint32_t>(n.function));
-    h = mix(h, static_cast<std::uint32_t>(n.output));
-    h = mix(h, static_cast<std::uint32_t>(n.element));
-    for (std::uint32_t i = 0; i < n.count; ++i) h = mix(h, child_table_[n.first + i]);
-    if (n.kind == Kind::Array)
-        for (std::int64_t d : shapes_[n.shape]) h = mix(h, static_cast<std::size_t>(d));
+    switch (n.kind) {  // only the fields the kind uses (the others are at their defaults)
+    case Kind::Const: h = mix(h, std::bit_cast<std::uint64_t>(n.value)); break;
+    case Kind::Symbol: h = mix(h, static_cast<std::uint32_t>(n.symbol)); break;
+    case Kind::Call:
+        h = mix(h, static_cast<std::uint32_t>(n.function));
+        h = mix(h, static_cast<std::uint32_t>(n.output));
+        h = mix(h, static_cast<std::uint32_t>(n.element));
+        break;
+    case Kind::Array:
+        for (std::int64_t d : shapes_[static_cast<std::size_t>(n.shape)])
+            h = mix(h, static_cast<std::size_t>(d));
+        break;
+    default: break;
+    }
+    for (NodeId c : children) h = mix(h, c);
     // Final avalanche (splitmix64): the table takes the low bits.
     h ^= h >> 30;
     h *= 0xbf58476d1ce4e5b9ULL;
     h ^= h >> 27;
     h *= 0x94d049bb133111ebULL;
-    return h ^ (h >> 31);
+    h ^= h >> 31;
+    return static_cast<std::uint32_t>(h ^ (h >> 32));
 }
 
-bool Dag::same_node(NodeId a, NodeId b) const {
-    if (hashes_[a] != hashes_[b]) return false;
-    const Node& x = nodes_[a];
-    const Node& y = nodes_[b];
-    if (x.kind != y.kind || x.op != y.op || !same_bits(x.value, y.value) ||
-        x.symbol != y.symbol || x.function != y.function || x.output != y.output ||
-        x.element != y.element || x.count != y.count)
+bool Dag::same_node(NodeId existing, const Node& y, std::span<const NodeId> children) const {
+    const Node& x = nodes_[existing];
+    if (x.kind != y.kind || x.op != y.op || x.count != children.size() ||
+        !same_bits(x.value, y.value) || x.symbol != y.symbol || x.function != y.function ||
+        x.output != y.output || x.element != y.element)
         return false;
-    for (std::uint32_t i = 0; i < x.count; ++i)
-        if (child_table_[x.first + i] != child_table_[y.first + i]) return false;
-    if (x.kind == Kind::Array && shapes_[x.shape] != shapes_[y.shape]) return false;
+    const NodeId* xc = child_table_.data() + x.first;
+    for (std::size_t i = 0; i < children.size(); ++i)
+        if (xc[i] != children[i]) return false;
+    if (x.kind == Kind::Array &&
+        shapes_[static_cast<std::size_t>(x.shape)] != shapes_[static_cast<std::size_t>(y.shape)])
+        return false;
     return true;
 }
 
-// The slot holding a node equal to `candidate`, or the empty slot where it belongs.
-NodeId* Dag::find_slot(NodeId candidate) {
+void Dag::grow_table() {
+    std::vector<Slot> old(2 * table_.size());
+    old.swap(table_);
     const std::size_t mask = table_.size() - 1;
-    for (std::size_t i = hashes_[candidate] & mask;; i = (i + 1) & mask) {
-        NodeId& slot = table_[i];
-        if (slot == kNoNode || same_node(slot, candidate)) return &slot;
+    for (const Slot& s : old) {  // all distinct: find an empty slot, compare nothing
+        if (s.id == kNoNode) continue;
+        std::size_t i = s.hash & mask;
+        while (table_[i].id != kNoNode) i = (i + 1) & mask;
+        table_[i] = s;
     }
 }
 
+// Looks the node up by content first, so a hit (most calls while rebuilding) writes nothing.
 NodeId Dag::intern(const Node& n, std::span<const NodeId> children) {
-    Node candidate = n;
-    candidate.first = static_cast<std::uint32_t>(child_table_.size());
-    candidate.count = static_cast<std::uint32_t>(children.size());
-    // `children` may be a span into child_table_ itself (a caller rebuilding from children()).
+    const std::uint32_t h = hash_of(n, children);
+    const std::size_t mask = table_.size() - 1;
+    std::size_t i = h & mask;
+    for (; table_[i].id != kNoNode; i = (i + 1) & mask)
+        if (table_[i].hash == h && same_node(table_[i].id, n, children)) return table_[i].id;
+
+    Node stored = n;
+    stored.first = static_cast<std::uint32_t>(child_table_.size());
+    stored.count = static_cast<std::uint32_t>(children.size());
+    // `children` may be a span into child_table_ itself (a caller rebuilding from children()):
+    // keep its offset across the resize.
     const bool aliases = !children.empty() && children.data() >= child_table_.data() &&
                          children.data() < child_table_.data() + child_table_.size();
-    if (aliases) {
-        std::vector<NodeId> copy(children.begin(), children.end());
-        child_table_.insert(child_table_.end(), copy.begin(), copy.end());
-    } else {
-        child_table_.insert(child_table_.end(), children.begin(), children.end());
-    }
+    const std::size_t offset = aliases ? static_cast<std::size_t>(children.data() - child_table_.data()) : 0;
+    child_table_.resize(child_table_.size() + children.size());
+    const NodeId* from = aliases ? child_table_.data() + offset : children.data();
+    std::copy(from, from + children.size(), child_table_.begin() + stored.first);
     const auto id = static_cast<NodeId>(nodes_.size());
-    nodes_.push_back(candidate);
-    hashes_.push_back(hash_of(id));
-    NodeId* slot = find_slot(id);
-    if (*slot != kNoNode) {  // exists: drop the candidate
-        nodes_.pop_back();
-        hashes_.pop_back();
-        child_table_.resize(candidate.first);
-        return *slot;
-    }
-    *slot = id;
-    if (2 * nodes_.size() > table_.size()) {  // keep at most half full: short probe runs
-        table_.assign(2 * table_.size(), kNoNode);
-        for (NodeId k = 0; k < nodes_.size(); ++k) *find_slot(k) = k;
-    }
+    nodes_.push_back(stored);
+    table_[i] = {id, h};
+    if (2 * nodes_.size() > table_.size()) grow_table();  // at most half full: short probes
     return id;
 }
 
@@ -214,10 +224,19 @@ NodeId Dag::constant(double v) {
 }
 
 NodeId Dag::symbol(std::int32_t s) {
+    const auto index = static_cast<std::size_t>(s);
+    if (s >= 0 && index < symbol_nodes_.size() && symbol_nodes_[index] != kNoNode)
+        return symbol_nodes_[index];  // lowering asks for each symbol many times
     Node n;
     n.kind = Kind::Symbol;
     n.symbol = s;
-    return intern(n, {});
+    const NodeId id = intern(n, {});
+    if (s >= 0) {
+        if (index >= symbol_nodes_.size())
+            symbol_nodes_.resize(std::max(index + 1, 2 * symbol_nodes_.size()), kNoNode);
+        symbol_nodes_[index] = id;
+    }
+    return id;
 }
 
 NodeId Dag::time() {
@@ -236,29 +255,64 @@ NodeId Dag::add(NodeId a, NodeId b) {
     return add(std::span<const NodeId>(terms, 2));
 }
 
+NodeId Dag::plain_base(NodeId term) const {
+    const Node& n = nodes_[term];
+    if (n.kind == Kind::Add || n.kind == Kind::Const) return kNoNode;
+    if (n.kind != Kind::Mul || n.count < 2) return term;
+    const Node& lead = nodes_[child_table_[n.first]];
+    if (lead.kind != Kind::Const || !std::isfinite(lead.value) ||
+        nodes_[child_table_[n.first + 1]].kind == Kind::Const)
+        return term;
+    return n.count == 2 ? child_table_[n.first + 1] : kNoNode;
+}
+
+// Two terms that are not sums, with different bases, are already canonical side by side; so is
+// a finite constant beside such a term. This is what the general path below would produce.
+NodeId Dag::add_two(NodeId a, NodeId b) {
+    const bool a_const = nodes_[a].kind == Kind::Const;
+    const bool b_const = nodes_[b].kind == Kind::Const;
+    if (a_const && b_const) return kNoNode;
+    Node n;
+    n.kind = Kind::Add;
+    if (a_const || b_const) {
+        const NodeId c = a_const ? a : b;
+        const NodeId t = a_const ? b : a;
+        if (nodes_[t].kind == Kind::Add) return kNoNode;
+        const double v = nodes_[c].value;
+        if (v == 0) return t;
+        if (!std::isfinite(v)) return kNoNode;
+        const NodeId ch[2] = {c, t};
+        return intern(n, ch);
+    }
+    const NodeId base_a = plain_base(a);
+    const NodeId base_b = plain_base(b);
+    if (base_a == kNoNode || base_b == kNoNode || base_a == base_b) return kNoNode;
+    const NodeId ch[2] = {std::min(a, b), std::max(a, b)};
+    return intern(n, ch);
+}
+
 NodeId Dag::add(std::span<const NodeId> terms_in) {
+    if (terms_in.size() == 2)
+        if (const NodeId r = add_two(terms_in[0], terms_in[1]); r != kNoNode) return r;
     // Flatten nested sums first (children of a canonical Add are never Add), copying ids because
     // creating nodes below can reallocate the child table.
-    std::vector<NodeId> flat;
-    flat.reserve(terms_in.size());
+    detail::SmallVector<NodeId, 8> flat;
     for (NodeId t : terms_in) {
         if (nodes_[t].kind == Kind::Add) {
-            auto c = children(t);
-            flat.insert(flat.end(), c.begin(), c.end());
+            for (NodeId c : children(t)) flat.push_back(c);
         } else {
             flat.push_back(t);
         }
     }
 
     double constant_sum = 0;
-    std::vector<NodeId> constants;
+    detail::SmallVector<NodeId, 4> constants;
     struct Like {
         NodeId base;
         double coefficient;
     };
-    std::vector<Like> likes;
+    detail::SmallVector<Like, 8> likes;
     BaseIndex like_of_base;
-    likes.reserve(flat.size());
     for (NodeId t : flat) {
         const Node n = nodes_[t];
         if (n.kind == Kind::Const) {
@@ -278,11 +332,10 @@ NodeId Dag::add(std::span<const NodeId> terms_in) {
                 if (n.count == 2) {
                     base = child_table_[n.first + 1];
                 } else {
-                    std::vector<NodeId> rest(child_table_.begin() + n.first + 1,
-                                             child_table_.begin() + n.first + n.count);
                     Node m;
-                    m.kind = Kind::Mul;
-                    base = intern(m, rest);  // the rest of a canonical product is canonical
+                    m.kind = Kind::Mul;  // the rest of a canonical product is canonical
+                    base = intern(m, std::span<const NodeId>(child_table_.data() + n.first + 1,
+                                                             n.count - 1));
                 }
             }
         }
@@ -300,8 +353,7 @@ NodeId Dag::add(std::span<const NodeId> terms_in) {
         }
     }
 
-    std::vector<NodeId> result;
-    result.reserve(likes.size() + 1);
+    detail::SmallVector<NodeId, 8> result;
     for (const Like& like : likes) {
         if (like.coefficient == 0) continue;  // cancelled
         if (like.coefficient == 1) {
@@ -312,11 +364,9 @@ NodeId Dag::add(std::span<const NodeId> terms_in) {
         const bool plain_product =
             b.kind == Kind::Mul && nodes_[child_table_[b.first]].kind != Kind::Const;
         if (plain_product) {
-            std::vector<NodeId> factors;
-            factors.reserve(b.count + 1);
+            detail::SmallVector<NodeId, 8> factors;
             factors.push_back(constant(like.coefficient));
-            auto c = children(like.base);
-            factors.insert(factors.end(), c.begin(), c.end());
+            for (NodeId c : children(like.base)) factors.push_back(c);
             Node m;
             m.kind = Kind::Mul;
             result.push_back(intern(m, factors));
@@ -331,11 +381,14 @@ NodeId Dag::add(std::span<const NodeId> terms_in) {
     }
     std::sort(result.begin(), result.end());
     if (std::isfinite(constant_sum)) {
-        if (constant_sum != 0) result.insert(result.begin(), constant(constant_sum));
+        if (constant_sum != 0) {
+            const NodeId c = constant(constant_sum);
+            result.insert(0, &c, &c + 1);
+        }
     } else {
         // Not folded (an infinity or NaN among the constants): keep them as written.
         std::sort(constants.begin(), constants.end());
-        result.insert(result.begin(), constants.begin(), constants.end());
+        result.insert(0, constants.begin(), constants.end());
     }
     if (result.empty()) return zero_;
     if (result.size() == 1) return result[0];
@@ -352,42 +405,73 @@ NodeId Dag::neg(NodeId a) { return mul(constant(-1), a); }
 // Products
 
 NodeId Dag::mul(NodeId a, NodeId b) {
-    const NodeId factors[2] = {a, b};
-    return mul(std::span<const NodeId>(factors, 2));
+    if (const NodeId r = mul_two(a, b); r != kNoNode) return r;
+    const std::pair<NodeId, double> work[2] = {{a, 1.0}, {b, 1.0}};
+    return mul_powers(work);
+}
+
+// A constant times an atom (not a product, power, sum or constant), or two different atoms, are
+// canonical as they stand: what mul_powers would build, without its bookkeeping.
+NodeId Dag::mul_two(NodeId a, NodeId b) {
+    auto atom = [this](NodeId x) {
+        const Kind k = nodes_[x].kind;
+        return k != Kind::Const && k != Kind::Mul && k != Kind::Pow && k != Kind::Add;
+    };
+    Node n;
+    n.kind = Kind::Mul;
+    const bool a_const = nodes_[a].kind == Kind::Const;
+    const bool b_const = nodes_[b].kind == Kind::Const;
+    if (a_const != b_const) {
+        const NodeId c = a_const ? a : b;
+        const NodeId t = a_const ? b : a;
+        if (!atom(t)) return kNoNode;
+        const double v = nodes_[c].value;
+        if (v == 0) return zero_;
+        if (v == 1) return t;
+        const NodeId ch[2] = {c, t};
+        return intern(n, ch);
+    }
+    if (a_const || a == b || !atom(a) || !atom(b)) return kNoNode;
+    const NodeId ch[2] = {std::min(a, b), std::max(a, b)};
+    return intern(n, ch);
 }
 
 NodeId Dag::mul(std::span<const NodeId> factors) {
-    std::vector<std::pair<NodeId, double>> work;
-    work.reserve(factors.size());
-    for (NodeId f : factors) work.emplace_back(f, 1.0);
-    return mul_powers(std::move(work));
+    if (factors.size() == 2) return mul(factors[0], factors[1]);
+    detail::SmallVector<std::pair<NodeId, double>, 8> work;
+    for (NodeId f : factors) work.push_back({f, 1.0});
+    return mul_powers(work);
 }
 
 // The product of work[i].first ^ work[i].second (integer exponents). A worklist, not recursion:
 // products nest through powers ((x*y)^2 is x^2*y^2) as deep as the input does.
-NodeId Dag::mul_powers(std::vector<std::pair<NodeId, double>> work) {
-    // base ^ (exponent + sum of symbolic): x^y * x is x^(y + 1), x^y / x^y is 1.
+NodeId Dag::mul_powers(std::span<const std::pair<NodeId, double>> factors) {
+    detail::SmallVector<std::pair<NodeId, double>, 8> work;
+    for (const auto& f : factors) work.push_back(f);
+    // base ^ (exponent + sum of symbolic): x^y * x is x^(y + 1), x^y / x^y is 1. The symbolic
+    // exponents (rare) are kept apart, tagged with their power's index.
     struct Power {
         NodeId base;
         double exponent;
-        std::vector<NodeId> symbolic;
+        bool symbolic;
     };
-    std::vector<std::pair<double, double>> constants;  // value ^ exponent
-    std::vector<Power> powers;
+    detail::SmallVector<std::pair<double, double>, 8> constants;  // value ^ exponent
+    detail::SmallVector<Power, 8> powers;
+    detail::SmallVector<std::pair<std::size_t, NodeId>, 4> symbolic_exponents;
     BaseIndex power_of_base;
     for (;;) {
         while (!work.empty()) {
             // k is always an integer here, so (b^e)^k = b^(e*k) holds for every e.
-            auto [f, k] = work.back();
+            const auto [f, k] = work.back();
             work.pop_back();
             const Node n = nodes_[f];
             if (n.kind == Kind::Const) {
-                constants.emplace_back(n.value, k);
+                constants.push_back({n.value, k});
                 continue;
             }
             if (n.kind == Kind::Mul) {
                 for (std::uint32_t i = 0; i < n.count; ++i)
-                    work.emplace_back(child_table_[n.first + i], k);
+                    work.push_back({child_table_[n.first + i], k});
                 continue;
             }
             NodeId base = f;
@@ -403,11 +487,11 @@ NodeId Dag::mul_powers(std::vector<std::pair<NodeId, double>> work) {
                 } else if (const double e = nodes_[e_node].value * k; std::isfinite(e)) {
                     // A product base distributes when e*k is an integer.
                     if (nodes_[b].kind == Kind::Mul && is_integer(e)) {
-                        work.emplace_back(b, e);
+                        work.push_back({b, e});
                         continue;
                     }
                     if (nodes_[b].kind == Kind::Const) {
-                        constants.emplace_back(nodes_[b].value, e);
+                        constants.push_back({nodes_[b].value, e});
                         continue;
                     }
                     base = b;
@@ -415,12 +499,11 @@ NodeId Dag::mul_powers(std::vector<std::pair<NodeId, double>> work) {
                 }
             }
             auto [slot, inserted] = power_of_base.find_or_add(base, powers.size());
-            if (inserted) {
-                powers.push_back({base, exponent, {}});
-                if (symbolic != kNoNode) powers.back().symbolic.push_back(symbolic);
-            } else {
-                powers[*slot].exponent += exponent;
-                if (symbolic != kNoNode) powers[*slot].symbolic.push_back(symbolic);
+            if (inserted) powers.push_back({base, 0.0, false});
+            powers[*slot].exponent += exponent;
+            if (symbolic != kNoNode) {
+                powers[*slot].symbolic = true;
+                symbolic_exponents.push_back({*slot, symbolic});
             }
         }
         // Go round again for: a product base whose merged exponent became an integer
@@ -428,16 +511,16 @@ NodeId Dag::mul_powers(std::vector<std::pair<NodeId, double>> work) {
         // for 3x + 6y, so that products of sums do not depend on where a coefficient went.
         bool again = false;
         for (Power& p : powers) {
-            if (p.exponent == 0 || !p.symbolic.empty() || !is_integer(p.exponent)) continue;
+            if (p.exponent == 0 || p.symbolic || !is_integer(p.exponent)) continue;
             const Kind kind = nodes_[p.base].kind;
             if (kind == Kind::Mul) {
-                work.emplace_back(p.base, p.exponent);
+                work.push_back({p.base, p.exponent});
                 p.exponent = 0;
                 again = true;
             } else if (kind == Kind::Add) {
                 if (auto content = content_of(*this, p.base)) {
-                    work.emplace_back(constant(content->first), p.exponent);
-                    work.emplace_back(content->second, p.exponent);
+                    work.push_back({constant(content->first), p.exponent});
+                    work.push_back({content->second, p.exponent});
                     p.exponent = 0;
                     again = true;
                 }
@@ -452,9 +535,9 @@ NodeId Dag::mul_powers(std::vector<std::pair<NodeId, double>> work) {
         return std::bit_cast<std::uint64_t>(a.first) < std::bit_cast<std::uint64_t>(b.first);
     });
     double coefficient = 1;
-    std::vector<NodeId> kept_constants;      // Const factors (an infinity, a NaN)
-    std::vector<NodeId> unfolded_powers;     // Pow(constant, constant) factors
-    std::vector<double> folded_values;
+    detail::SmallVector<NodeId, 4> kept_constants;   // Const factors (an infinity, a NaN)
+    detail::SmallVector<NodeId, 4> unfolded_powers;  // Pow(constant, constant) factors
+    detail::SmallVector<double, 8> folded_values;
     for (std::size_t i = 0; i < constants.size();) {
         const double v = constants[i].first;
         double e = 0;
@@ -479,12 +562,12 @@ NodeId Dag::mul_powers(std::vector<std::pair<NodeId, double>> work) {
         coefficient = 1;
     }
 
-    std::vector<NodeId> result;
-    result.reserve(powers.size() + unfolded_powers.size());
-    result.insert(result.end(), unfolded_powers.begin(), unfolded_powers.end());
-    for (Power& p : powers) {
+    detail::SmallVector<NodeId, 8> result;
+    for (NodeId u : unfolded_powers) result.push_back(u);
+    for (std::size_t pi = 0; pi < powers.size(); ++pi) {
+        const Power& p = powers[pi];
         NodeId f;
-        if (p.symbolic.empty()) {
+        if (!p.symbolic) {
             if (p.exponent == 0) continue;  // x / x
             // Canonical as it stands (pow() would route sum and product bases back here).
             Node pw;
@@ -492,8 +575,11 @@ NodeId Dag::mul_powers(std::vector<std::pair<NodeId, double>> work) {
             const NodeId c[2] = {p.base, constant(p.exponent)};
             f = p.exponent == 1 ? p.base : intern(pw, c);
         } else {
-            if (p.exponent != 0) p.symbolic.push_back(constant(p.exponent));
-            f = pow(p.base, add(p.symbolic));  // a sum exponent 0 gives 1, folded below
+            std::vector<NodeId> exponent;
+            for (const auto& [owner, e] : symbolic_exponents)
+                if (owner == pi) exponent.push_back(e);
+            if (p.exponent != 0) exponent.push_back(constant(p.exponent));
+            f = pow(p.base, add(exponent));  // a sum exponent 0 gives 1, folded below
         }
         const Node& fn_node = nodes_[f];
         if (fn_node.kind == Kind::Const && std::isfinite(coefficient * fn_node.value))
@@ -504,26 +590,29 @@ NodeId Dag::mul_powers(std::vector<std::pair<NodeId, double>> work) {
     std::sort(result.begin(), result.end());
     // Two bases may power to one factor: merge those by another round.
     if (std::adjacent_find(result.begin(), result.end()) != result.end()) {
-        std::vector<std::pair<NodeId, double>> again;
-        for (NodeId f : result) again.emplace_back(f, 1.0);
-        for (NodeId c : kept_constants) again.emplace_back(c, 1.0);
-        again.emplace_back(constant(coefficient), 1.0);
-        return mul_powers(std::move(again));  // merges the duplicates: recurses at most once
+        detail::SmallVector<std::pair<NodeId, double>, 8> again;
+        for (NodeId f : result) again.push_back({f, 1.0});
+        for (NodeId c : kept_constants) again.push_back({c, 1.0});
+        again.push_back({constant(coefficient), 1.0});
+        return mul_powers(again);  // merges the duplicates: recurses at most once
     }
     if (coefficient == 0) return zero_;
     // c * (a + b) distributes, so that sums cancel term by term: (a + b) - (a + b) = 0.
     if (coefficient != 1 && kept_constants.empty() && result.size() == 1 &&
         nodes_[result[0]].kind == Kind::Add) {
+        const NodeId k = constant(coefficient);
         auto c = children(result[0]);
         std::vector<NodeId> terms(c.begin(), c.end());
-        const NodeId k = constant(coefficient);
         for (NodeId& t : terms) t = mul(k, t);  // a term is never a sum: no deeper recursion
         return add(terms);
     }
     // Layout: the coefficient, then unfoldable constants, then the factors by id.
     std::sort(kept_constants.begin(), kept_constants.end());
-    result.insert(result.begin(), kept_constants.begin(), kept_constants.end());
-    if (coefficient != 1) result.insert(result.begin(), constant(coefficient));
+    result.insert(0, kept_constants.begin(), kept_constants.end());
+    if (coefficient != 1) {
+        const NodeId c = constant(coefficient);
+        result.insert(0, &c, &c + 1);
+    }
     if (result.empty()) return one_;
     if (result.size() == 1) return result[0];
     Node n;
@@ -551,7 +640,10 @@ NodeId Dag::pow(NodeId base, NodeId exponent) {
             break;
         }
         if (!is_integer(*e)) break;
-        if (b.kind == Kind::Mul || b.kind == Kind::Add) return mul_powers({{base, *e}});
+        if (b.kind == Kind::Mul || b.kind == Kind::Add) {
+            const std::pair<NodeId, double> work[1] = {{base, *e}};
+            return mul_powers(work);
+        }
         if (b.kind != Kind::Pow) break;
         const NodeId inner_base = child_table_[b.first];
         const NodeId inner_exponent = child_table_[b.first + 1];
@@ -701,23 +793,58 @@ NodeId Dag::array(std::span<const std::int64_t> dims_in, std::span<const NodeId>
 // ---------------------------------------------------------------------------------------------
 // Traversals (explicit stacks: expressions nest as deep as the model's equations)
 
+namespace {
+
+// "Seen in this walk" marks for ids 0..n: a generation number per id, so a walk clears nothing
+// (equations are small, the DAG is large; a hash set per call was most of the walk's cost).
+class Marks {
+public:
+    void start() {
+        if (++generation_ == 0) {  // wrapped: forget every old mark
+            std::fill(stamp_.begin(), stamp_.end(), 0u);
+            generation_ = 1;
+        }
+    }
+    /// Marks id; false if it was marked already in this walk.
+    bool mark(std::size_t id) {
+        if (id >= stamp_.size()) stamp_.resize(std::max<std::size_t>(id + 1, 2 * stamp_.size()), 0u);
+        if (stamp_[id] == generation_) return false;
+        stamp_[id] = generation_;
+        return true;
+    }
+    bool marked(std::size_t id) const { return id < stamp_.size() && stamp_[id] == generation_; }
+
+private:
+    std::vector<std::uint32_t> stamp_;
+    std::uint32_t generation_ = 0;
+};
+
+}  // namespace
+
 void collect_symbols(const Dag& dag, NodeId root, std::vector<std::int32_t>& out) {
-    std::unordered_set<NodeId> seen;
-    std::unordered_set<std::int32_t> found;
-    std::vector<NodeId> stack{root};
+    // Per thread, reused across calls (collect_symbols runs once per equation).
+    thread_local Marks seen, found;
+    thread_local std::vector<NodeId> stack;
+    seen.start();
+    found.start();
+    std::unordered_set<std::int32_t> negative;  // symbols are >= 0 in practice; allocates if not
+    stack.clear();
+    stack.push_back(root);
     while (!stack.empty()) {
         const NodeId id = stack.back();
         stack.pop_back();
-        if (!seen.insert(id).second) continue;
+        if (!seen.mark(id)) continue;
         const Node& n = dag.node(id);
         if (n.kind == Kind::Symbol) {
-            if (found.insert(n.symbol).second) out.push_back(n.symbol);
+            const bool is_new = n.symbol >= 0 ? found.mark(static_cast<std::size_t>(n.symbol))
+                                              : negative.insert(n.symbol).second;
+            if (is_new) out.push_back(n.symbol);
             continue;
         }
         if (n.kind == Kind::Event && static_cast<EventOp>(n.op) == EventOp::Pre) continue;
         auto c = dag.children(id);
         for (auto it = c.rbegin(); it != c.rend(); ++it)  // first child on top: first-seen order
-            if (!seen.count(*it)) stack.push_back(*it);
+            if (!seen.marked(*it)) stack.push_back(*it);
     }
 }
 

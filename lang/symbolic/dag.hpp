@@ -150,18 +150,33 @@ public:
     std::optional<double> constant_value(NodeId id) const;
 
 private:
+    /// One slot of the interning table: the node and its hash, so that a probe compares hashes
+    /// without touching the node pool (and rehashing reads no node at all).
+    struct Slot {
+        NodeId id = kNoNode;
+        std::uint32_t hash = 0;
+    };
+    /// The node equal to `n` with `children` (which may point into the child table), created if
+    /// new.
     NodeId intern(const Node& n, std::span<const NodeId> children);
-    NodeId mul_powers(std::vector<std::pair<NodeId, double>> work);
-    std::size_t hash_of(NodeId id) const;
-    bool same_node(NodeId a, NodeId b) const;
-    NodeId* find_slot(NodeId candidate);
+    std::uint32_t hash_of(const Node& n, std::span<const NodeId> children) const;
+    bool same_node(NodeId existing, const Node& n, std::span<const NodeId> children) const;
+    void grow_table();
+    /// Product of base^exponent pairs (integer exponents), the canonical-form work of mul/pow.
+    NodeId mul_powers(std::span<const std::pair<NodeId, double>> factors);
+    /// Two-term sum or product in canonical form when no merging can happen (the common case),
+    /// else kNoNode and the general constructor decides.
+    NodeId add_two(NodeId a, NodeId b);
+    NodeId mul_two(NodeId a, NodeId b);
+    /// Base of a sum term (coefficient * base) when known without creating a node, else kNoNode.
+    NodeId plain_base(NodeId term) const;
     std::vector<Node> nodes_;
     std::vector<NodeId> child_table_;
     std::vector<std::vector<std::int64_t>> shapes_;
-    std::vector<std::size_t> hashes_;  ///< per node, so rehashing the table is cheap
     /// Open-addressing set of node ids, linear probing, at most half full: interning costs one
     /// or two probes, with no allocation per node.
-    std::vector<NodeId> table_;
+    std::vector<Slot> table_;
+    std::vector<NodeId> symbol_nodes_;  ///< symbol s >= 0 -> its node (kNoNode: none yet)
     NodeId zero_ = 0, one_ = 0;
 };
 

@@ -6,6 +6,9 @@
 // shared subexpression is differentiated once and any depth is fine.
 #include "lang/symbolic/differentiate.hpp"
 
+#include "lang/symbolic/dense_memo.hpp"
+#include "lang/symbolic/small_vector.hpp"
+
 #include <cmath>
 #include <numbers>
 
@@ -17,19 +20,32 @@ enum class Mode { Time, Partial };
 
 class Differentiator {
 public:
+    /// With the caller's `shared` memo, or else the thread's dense one (`local`).
     Differentiator(Dag& dag, DerivativeRules& rules, Mode mode, std::int32_t s,
-                   std::unordered_map<NodeId, NodeId>& memo)
-        : d_(dag), rules_(rules), mode_(mode), s_(s), memo_(memo) {}
+                   std::unordered_map<NodeId, NodeId>* shared, detail::DenseMemo* local)
+        : d_(dag), rules_(rules), mode_(mode), s_(s), shared_(shared), local_(local) {}
 
     Derivative run(NodeId root);
 
 private:
     /// Children of `id` whose derivatives the rule for `id` needs; false with failure_ set when
     /// the node cannot be differentiated at all.
-    bool needed_children(NodeId id, std::vector<NodeId>& out);
-    /// The derivative of `id`, all needed children's derivatives in memo_.
+    using Children = detail::SmallVector<NodeId, 8>;
+    bool needed_children(NodeId id, Children& out);
+    /// The derivative of `id`, all needed children's derivatives memoized.
     NodeId derive(NodeId id);
-    NodeId der(NodeId child) const { return memo_.at(child); }
+    NodeId der(NodeId child) const { return memo_find(child); }
+    /// The memoized derivative of id, or kNoNode.
+    NodeId memo_find(NodeId id) const {
+        if (!shared_) return local_->find(id);
+        auto it = shared_->find(id);
+        return it == shared_->end() ? kNoNode : it->second;
+    }
+    bool memoized(NodeId id) const { return memo_find(id) != kNoNode; }
+    void memo_set(NodeId id, NodeId derivative) {
+        if (shared_) shared_->emplace(id, derivative);
+        else local_->set(id, derivative);
+    }
     NodeId c(double v) { return d_.constant(v); }
     bool is_zero(NodeId id) const;
     /// function_derivative(f), asked once per function; nullptr with failure_ set.
@@ -42,7 +58,8 @@ private:
     DerivativeRules& rules_;
     Mode mode_;
     std::int32_t s_;
-    std::unordered_map<NodeId, NodeId>& memo_;
+    std::unordered_map<NodeId, NodeId>* shared_;
+    detail::DenseMemo* local_;
     std::unordered_map<std::int32_t, const FunctionDerivative*> function_derivatives_;
     /// Per call node: the derivative its chain rule uses (the annotation's, or the derived
     /// algorithm when a zeroDerivative argument varies).
@@ -74,11 +91,12 @@ const FunctionDerivative* Differentiator::base_derivative(std::int32_t f) {
 }
 
 Derivative Differentiator::run(NodeId root) {
-    std::vector<NodeId> stack{root};
-    std::vector<NodeId> needed;
+    detail::SmallVector<NodeId, 32> stack;
+    stack.push_back(root);
+    Children needed;
     while (!stack.empty()) {
         const NodeId id = stack.back();
-        if (memo_.count(id)) {
+        if (memoized(id)) {
             stack.pop_back();
             continue;
         }
@@ -86,7 +104,7 @@ Derivative Differentiator::run(NodeId root) {
         if (!needed_children(id, needed)) return {kNoNode, failure_};
         bool ready = true;
         for (NodeId ch : needed) {
-            if (!memo_.count(ch)) {
+            if (!memoized(ch)) {
                 stack.push_back(ch);
                 ready = false;
             }
@@ -95,12 +113,12 @@ Derivative Differentiator::run(NodeId root) {
         stack.pop_back();
         const NodeId r = derive(id);
         if (r == kNoNode) return {kNoNode, failure_};
-        memo_.emplace(id, r);
+        memo_set(id, r);
     }
-    return {memo_.at(root), {}};
+    return {memo_find(root), {}};
 }
 
-bool Differentiator::needed_children(NodeId id, std::vector<NodeId>& out) {
+bool Differentiator::needed_children(NodeId id, Children& out) {
     const Node n = d_.node(id);
     auto ch = d_.children(id);
     switch (n.kind) {
@@ -112,10 +130,11 @@ bool Differentiator::needed_children(NodeId id, std::vector<NodeId>& out) {
     case Kind::Mul:
     case Kind::Pow:
     case Kind::Array:
-        out.assign(ch.begin(), ch.end());
+        for (NodeId c : ch) out.push_back(c);
         return true;
     case Kind::If:
-        out.assign({ch[1], ch[2]});
+        out.push_back(ch[1]);
+        out.push_back(ch[2]);
         return true;
     case Kind::Compare:
     case Kind::And:
@@ -136,14 +155,15 @@ bool Differentiator::needed_children(NodeId id, std::vector<NodeId>& out) {
         case Fn::Div:
             return true;  // piecewise constant: derivative 0 between events
         case Fn::Smooth:
-            out.assign({ch[1]});
+            out.push_back(ch[1]);
             return true;
         case Fn::Delay:
             if (mode_ == Mode::Partial) return true;  // a past value: independent of s now
-            out.assign({ch[0], ch[1]});
+            out.push_back(ch[0]);
+            out.push_back(ch[1]);
             return true;
         default:
-            out.assign(ch.begin(), ch.end());
+            for (NodeId c : ch) out.push_back(c);
             return true;
         }
     case Kind::Call: {
@@ -156,7 +176,7 @@ bool Differentiator::needed_children(NodeId id, std::vector<NodeId>& out) {
             if (!takes_derivative(*base, i) && !rules_.needs_zero_derivative(n.function, i))
                 continue;
             out.push_back(ch[i]);
-            known = known && memo_.count(ch[i]);
+            known = known && memoized(ch[i]);
         }
         call_derivative_[id] = base;
         if (!known) return true;  // asked again once those are differentiated
@@ -166,7 +186,7 @@ bool Differentiator::needed_children(NodeId id, std::vector<NodeId>& out) {
             const bool zero_only =
                 !takes_derivative(*base, i) && rules_.needs_zero_derivative(n.function, i);
             if (!takes_derivative(*base, i) && !zero_only) continue;
-            nonzero[i] = !is_zero(memo_.at(ch[i]));
+            nonzero[i] = !is_zero(der(ch[i]));
             zero_input_varies = zero_input_varies || (zero_only && nonzero[i]);
         }
         if (!zero_input_varies) return true;
@@ -191,8 +211,8 @@ bool Differentiator::needed_children(NodeId id, std::vector<NodeId>& out) {
 
 NodeId Differentiator::derive(NodeId id) {
     const Node n = d_.node(id);
-    const auto ch_span = d_.children(id);
-    const std::vector<NodeId> ch(ch_span.begin(), ch_span.end());  // stable: we create nodes
+    Children ch;  // a copy: creating nodes may move the child table
+    for (NodeId c : d_.children(id)) ch.push_back(c);
     switch (n.kind) {
     case Kind::Const:
         return d_.zero();
@@ -203,16 +223,15 @@ NodeId Differentiator::derive(NodeId id) {
         if (auto ds = rules_.time_derivative(n.symbol)) return d_.symbol(*ds);
         return d_.zero();
     case Kind::Add: {
-        std::vector<NodeId> terms;
-        terms.reserve(ch.size());
+        Children terms;
         for (NodeId t : ch) terms.push_back(der(t));
         return d_.add(terms);
     }
     case Kind::Mul: {
         // Leibniz: sum over factors with a non-zero derivative of (that derivative times the
         // others). O(k^2) for k varying factors; products are short in models.
-        std::vector<NodeId> terms;
-        std::vector<NodeId> factors;
+        Children terms;
+        Children factors;
         for (std::size_t i = 0; i < ch.size(); ++i) {
             const NodeId di = der(ch[i]);
             if (is_zero(di)) continue;
@@ -267,7 +286,7 @@ NodeId Differentiator::derive(NodeId id) {
         }
         const std::int32_t derived_output = fd.output_of[static_cast<std::size_t>(n.output)];
         if (derived_output < 0) return d_.zero();
-        std::vector<NodeId> args(ch);
+        std::vector<NodeId> args(ch.begin(), ch.end());
         for (std::size_t i = 0; i < ch.size() && i < fd.derivative_input.size(); ++i) {
             const std::int32_t at = fd.derivative_input[i];
             if (at < 0) continue;
@@ -364,16 +383,16 @@ NodeId Differentiator::derive(NodeId id) {
 
 Derivative time_derivative(Dag& dag, NodeId root, DerivativeRules& rules,
                            std::unordered_map<NodeId, NodeId>* memo) {
-    std::unordered_map<NodeId, NodeId> local;
-    Differentiator d(dag, rules, Mode::Time, -1, memo ? *memo : local);
-    return d.run(root);
+    if (memo) return Differentiator(dag, rules, Mode::Time, -1, memo, nullptr).run(root);
+    detail::MemoLease local;
+    return Differentiator(dag, rules, Mode::Time, -1, nullptr, &local.get()).run(root);
 }
 
 Derivative partial_derivative(Dag& dag, NodeId root, std::int32_t s, DerivativeRules& rules,
                               std::unordered_map<NodeId, NodeId>* memo) {
-    std::unordered_map<NodeId, NodeId> local;
-    Differentiator d(dag, rules, Mode::Partial, s, memo ? *memo : local);
-    return d.run(root);
+    if (memo) return Differentiator(dag, rules, Mode::Partial, s, memo, nullptr).run(root);
+    detail::MemoLease local;
+    return Differentiator(dag, rules, Mode::Partial, s, nullptr, &local.get()).run(root);
 }
 
 }  // namespace lbrm::symbolic

@@ -1,6 +1,8 @@
 #include "lang/symbolic/rebuild.hpp"
 
-#include <unordered_map>
+#include "lang/symbolic/dense_memo.hpp"
+#include "lang/symbolic/small_vector.hpp"
+
 #include <vector>
 
 namespace lbrm::symbolic {
@@ -33,12 +35,14 @@ NodeId rebuild(Dag& dag, NodeId original, std::span<const NodeId> children) {
 }
 
 NodeId map_leaves(Dag& dag, NodeId root, const std::function<NodeId(NodeId)>& leaf) {
-    std::unordered_map<NodeId, NodeId> memo;
-    std::vector<NodeId> stack{root};
-    std::vector<NodeId> rebuilt;
+    detail::MemoLease lease;  // `leaf` may walk again (substitute's pre): that gets its own
+    detail::DenseMemo& memo = lease.get();
+    detail::SmallVector<NodeId, 32> stack;
+    stack.push_back(root);
+    detail::SmallVector<NodeId, 8> rebuilt;
     while (!stack.empty()) {
         const NodeId id = stack.back();
-        if (memo.count(id)) {
+        if (memo.find(id) != kNoNode) {
             stack.pop_back();
             continue;
         }
@@ -46,14 +50,14 @@ NodeId map_leaves(Dag& dag, NodeId root, const std::function<NodeId(NodeId)>& le
         const bool is_pre = n.kind == Kind::Event && static_cast<EventOp>(n.op) == EventOp::Pre;
         if (n.count == 0 || is_pre) {
             const NodeId r = leaf(id);
-            memo.emplace(id, r == kNoNode ? id : r);
+            memo.set(id, r == kNoNode ? id : r);
             stack.pop_back();
             continue;
         }
         bool ready = true;
         for (std::uint32_t i = 0; i < n.count; ++i) {
             const NodeId c = dag.children(id)[i];
-            if (!memo.count(c)) {
+            if (memo.find(c) == kNoNode) {
                 stack.push_back(c);
                 ready = false;
             }
@@ -63,13 +67,13 @@ NodeId map_leaves(Dag& dag, NodeId root, const std::function<NodeId(NodeId)>& le
         rebuilt.clear();
         bool changed = false;
         for (NodeId c : dag.children(id)) {
-            const NodeId r = memo.at(c);
+            const NodeId r = memo.find(c);
             rebuilt.push_back(r);
             changed |= r != c;
         }
-        memo.emplace(id, changed ? rebuild(dag, id, rebuilt) : id);
+        memo.set(id, changed ? rebuild(dag, id, rebuilt) : id);
     }
-    return memo.at(root);
+    return memo.find(root);
 }
 
 }  // namespace lbrm::symbolic
