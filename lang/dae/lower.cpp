@@ -79,6 +79,36 @@ void mark_when_body(const std::vector<flat::Equation>& body, std::vector<char>& 
     }
 }
 
+/// False when `e` cannot be Boolean (arithmetic, a Real variable, time): spares typing it.
+bool maybe_boolean(const flat::FlatModel& model, const flat::Expr& e) {
+    switch (e.kind) {
+    case ExprKind::Time: return false;
+    case ExprKind::Unary: return e.op == flat::Op::Not;
+    case ExprKind::Binary:
+        return e.op >= flat::Op::Lt;  // relations, and, or (Modelica has no Boolean arithmetic)
+    case ExprKind::Constant: return !e.value || e.value->type == flat::ScalarType::Boolean;
+    case ExprKind::Var:
+        return static_cast<std::size_t>(e.index) >= model.variables.size() ||
+               model.variables[static_cast<std::size_t>(e.index)].type == flat::ScalarType::Boolean;
+    default: return true;
+    }
+}
+
+/// Whether `value()` of `e` is `scalar()` of it: no array, call or function-local form.
+bool is_scalar_form(const flat::Expr& e) {
+    switch (e.kind) {
+    case ExprKind::Var:
+    case ExprKind::Time:
+    case ExprKind::Unary:
+    case ExprKind::Binary:
+    case ExprKind::If: return true;
+    case ExprKind::Constant: return e.value && e.value->is_scalar();
+    case ExprKind::Call:  // builtins from der to String(): scalar-valued
+        return e.builtin >= flat::Builtin::Der && e.builtin <= flat::Builtin::StringOf;
+    default: return false;
+    }
+}
+
 bool is_instant(const symbolic::Dag& dag, NodeId n) {
     const symbolic::Node& node = dag.node(n);
     if (node.kind != symbolic::Kind::Event) return false;
@@ -187,12 +217,20 @@ bool Lowerer::residuals(const flat::Equation& eq, std::vector<NodeId>& out, Node
             return false;
         }
         // (typing only when needed: a variable on either side makes it an assignment)
-        if (eq.lhs->kind != ExprKind::Var && eq.rhs->kind != ExprKind::Var)
+        if (eq.lhs->kind != ExprKind::Var && eq.rhs->kind != ExprKind::Var &&
+            maybe_boolean(system.model, *eq.lhs))
             if (auto t = type_of(*eq.lhs); t && t->scalar == flat::ScalarType::Boolean) {
                 diags.error("R002", eq.span,
                             "a Boolean equation must give a variable its value (`b = ...`)");
                 return false;
             }
+        if (is_scalar_form(*eq.lhs) && is_scalar_form(*eq.rhs)) {  // most equations
+            NodeId l = scalar(*eq.lhs);
+            NodeId r = l == kNoNode ? kNoNode : scalar(*eq.rhs);
+            if (r == kNoNode) return false;
+            out.push_back(dag.sub(l, r));
+            return true;
+        }
         LoweredValue l, r;
         if (!value(*eq.lhs, l) || !value(*eq.rhs, r)) return false;
         if (l.elements.size() != r.elements.size()) {
@@ -530,6 +568,7 @@ void Lowerer::lower_when(const flat::Equation& eq) {
 
 void Lowerer::lower_equations() {
     const auto& eqs = system.model.equations;
+    system.equations.reserve(system.equations.size() + eqs.size());
     for (std::size_t i = 0; i < eqs.size(); ++i) {
         if (folded_equations[i]) continue;
         const flat::Equation& eq = eqs[i];

@@ -105,6 +105,8 @@ public:
     bool value(const flat::Expr& e, LoweredValue& out);
     /// Output `output` of a user call, all its elements (row-major); false after an error.
     bool call_outputs(const flat::Expr& call, std::int32_t output, LoweredValue& out);
+    /// dag.symbol(s), interned once per symbol (a variable is referred to many times).
+    NodeId symbol_node(std::int32_t s);
     /// The compile-time type of `e`, silently (nullopt when it cannot be typed).
     std::optional<expr::ExprType> type_of(const flat::Expr& e);
 
@@ -180,6 +182,7 @@ private:
     NodeId constant_of(const expr::Value& v, syntax::Span span);
     bool call_arguments(const flat::Expr& call, std::vector<NodeId>& out);
     std::unordered_map<const flat::Expr*, std::vector<NodeId>> call_args_memo_;
+    std::vector<NodeId> symbol_nodes_;  // symbol -> its node (kNoNode: not interned yet)
     std::int32_t algorithm_count_ = 0;
     /// Function-local slots while a default argument is lowered: slot -> its lowered argument.
     std::unordered_map<std::int32_t, LoweredValue> locals_;

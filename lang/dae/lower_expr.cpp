@@ -14,6 +14,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 namespace lbrm::dae::detail {
 
 using flat::Builtin;
@@ -25,6 +27,13 @@ namespace {
 std::string builtin_text(Builtin b) { return std::string(expr::builtin_name(b)); }
 
 }  // namespace
+
+NodeId Lowerer::symbol_node(std::int32_t s) {
+    const auto k = static_cast<std::size_t>(s);
+    if (k >= symbol_nodes_.size()) symbol_nodes_.resize(std::max(k + 1, system.symbols.size()), kNoNode);
+    if (symbol_nodes_[k] == kNoNode) symbol_nodes_[k] = system.dag.symbol(s);
+    return symbol_nodes_[k];
+}
 
 void Lowerer::unsupported(syntax::Span span, const std::string& what) {
     diags.error("R001", span, what);
@@ -62,7 +71,7 @@ NodeId Lowerer::scalar(const flat::Expr& e) {
         if (!var_values.empty())
             if (auto it = var_values.find(e.index); it != var_values.end()) return it->second;
         std::int32_t s = system.symbol_of_variable[idx];
-        if (s >= 0) return dag.symbol(s);
+        if (s >= 0) return symbol_node(s);
         if (const auto& v = params.value(e.index)) return constant_of(*v, e.span);
         unsupported(e.span, fmt::format("unsupported: the String variable `{}` changes at run "
                                         "time (its value is not known at compile time)",
@@ -184,7 +193,7 @@ NodeId Lowerer::der(const flat::Expr& e) {
         std::int32_t s = system.symbol_of_variable[static_cast<std::size_t>(arg.index)];
         if (s < 0) return system.dag.zero();  // a folded parameter
         auto d = rules.time_derivative(s);
-        return d ? system.dag.symbol(*d) : system.dag.zero();
+        return d ? symbol_node(*d) : system.dag.zero();
     }
     NodeId inner = scalar(arg);
     if (inner == kNoNode) return kNoNode;

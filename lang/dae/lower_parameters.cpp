@@ -43,6 +43,21 @@ void referenced_variables(const flat::Expr* e, std::vector<std::int32_t>& out) {
     }
 }
 
+/// The value of `e` at compile time: a literal directly (most bindings and attributes are), else
+/// by the evaluator.
+std::optional<expr::Value> known_value(const flat::Expr& e, expr::EvalContext& ctx) {
+    if (e.kind == flat::ExprKind::Constant && e.value) return *e.value;
+    return expr::try_evaluate(e, ctx);
+}
+
+/// A scalar literal's value as a number (nullopt for anything else, and for Strings).
+std::optional<double> literal_number(const flat::Expr& e) {
+    if (e.kind != flat::ExprKind::Constant || !e.value || !e.value->is_scalar() ||
+        e.value->type == flat::ScalarType::String)
+        return std::nullopt;
+    return e.value->as_real();
+}
+
 /// The value that defines parameter v: its binding, else its start value (Modelica 8.6 says a
 /// parameter without binding uses its start value, with a warning).
 const flat::Expr* defining_expression(const flat::Variable& v) {
@@ -121,6 +136,16 @@ bool Lowerer::make_symbols() {
             std::vector<std::int32_t> deps;
             std::size_t next = 0;
         };
+        {
+            // a parameter defined by a literal has no dependencies (most of them)
+            const auto& var = vars[root];
+            const flat::Expr* def = defining_expression(var);
+            if (def && def->kind == flat::ExprKind::Constant && !attribute(var, "fixed")) {
+                mark[root] = Done;
+                order.push_back(static_cast<std::int32_t>(root));
+                continue;
+            }
+        }
         std::vector<Frame> stack;
         auto open = [&](std::int32_t v) {
             Frame f{v, {}, 0};
@@ -154,7 +179,7 @@ bool Lowerer::make_symbols() {
         const auto& var = vars[static_cast<std::size_t>(p)];
         bool fixed = true;
         if (const flat::Expr* fx = attribute(var, "fixed")) {
-            auto v = expr::try_evaluate(*fx, params);
+            auto v = known_value(*fx, params);
             if (v && v->is_scalar()) fixed = v->as_bool();
         }
         if (var.variability == flat::Variability::Parameter && !fixed) {
@@ -168,6 +193,10 @@ bool Lowerer::make_symbols() {
                                       "default {} is used",
                                       var.name, expr::to_string(default_value(var), &system.model.enums)));
             params.set(p, default_value(var));
+            continue;
+        }
+        if (def->kind == flat::ExprKind::Constant && def->value) {
+            params.set(p, as_declared(var, *def->value));
             continue;
         }
         refs.clear();
@@ -190,7 +219,9 @@ bool Lowerer::make_symbols() {
     if (diags.error_count() != errors_before) return false;
 
     // 3. The symbols, in flat variable order.
+    system.parameters.reserve(order.size());
     system.symbol_of_variable.assign(n, -1);
+    system.symbols.reserve(n + n / 4);  // and some derivatives later
     for (std::size_t i = 0; i < n; ++i) {
         const auto& var = vars[i];
         const auto vi = static_cast<std::int32_t>(i);
@@ -218,6 +249,7 @@ bool Lowerer::make_symbols() {
         auto number = [&](const char* name) -> std::optional<double> {
             const flat::Expr* a = attribute(var, name);
             if (!a) return std::nullopt;
+            if (a->kind == flat::ExprKind::Constant) return literal_number(*a);
             auto v = expr::try_evaluate(*a, params);
             if (!v || !v->is_scalar() || v->type == flat::ScalarType::String) return std::nullopt;
             return v->as_real();
@@ -227,11 +259,11 @@ bool Lowerer::make_symbols() {
         s.min = number("min");
         s.max = number("max");
         if (const flat::Expr* fx = attribute(var, "fixed")) {
-            auto v = expr::try_evaluate(*fx, params);
+            auto v = known_value(*fx, params);
             if (v && v->is_scalar() && v->type == flat::ScalarType::Boolean) s.fixed = v->as_bool();
         }
         if (const flat::Expr* ss = attribute(var, "stateSelect")) {
-            auto v = expr::try_evaluate(*ss, params);
+            auto v = known_value(*ss, params);
             if (v && v->is_scalar() && v->type == flat::ScalarType::Enumeration)
                 s.state_select = state_priority(*v, system.model.enums);
         }

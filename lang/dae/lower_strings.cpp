@@ -35,6 +35,10 @@ bool Lowerer::string_valued(const flat::Expr& e) const {
     switch (e.kind) {
     case ExprKind::Constant: return e.value && e.value->type == flat::ScalarType::String;
     case ExprKind::Var:
+        // (a variable with a symbol is not a String: the compact table first)
+        if (static_cast<std::size_t>(e.index) < system.symbol_of_variable.size() &&
+            system.symbol_of_variable[static_cast<std::size_t>(e.index)] >= 0)
+            return false;
         return static_cast<std::size_t>(e.index) < model.variables.size() &&
                model.variables[static_cast<std::size_t>(e.index)].type == flat::ScalarType::String;
     case ExprKind::Call: {
