@@ -182,7 +182,19 @@ void Flattener::add_equal(flat::ExprPtr lhs, flat::ExprPtr rhs, syntax::Span spa
             elems.push_back(s);
         }
         eq.lhs = expr::tuple(std::move(elems), lhs->span);
-        eq.rhs = scalarized(rhs);
+        if (rhs->kind == flat::ExprKind::Call && rhs->builtin == flat::Builtin::None) {
+            // Only the arguments: scalarizing the call itself could fold it to its first
+            // output, losing the others the tuple needs.
+            auto call = std::make_shared<flat::Expr>(*rhs);
+            for (auto& a : call->args) {
+                if (!a) continue;
+                a = scalarized(a);
+                if (!a) return;
+            }
+            eq.rhs = std::move(call);
+        } else {
+            eq.rhs = scalarized(rhs);
+        }
         if (!eq.rhs) return;
         eq.size = n;
         out.push_back(std::move(eq));
