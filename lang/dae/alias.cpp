@@ -454,6 +454,9 @@ AliasResult AliasEliminator::run() {
             b.condition = symbolic::substitute(sys_.dag, b.condition, replace);
             for (auto& [s, v] : b.assignments) v = symbolic::substitute(sys_.dag, v, replace);
             for (auto& [s, v] : b.reinits) v = symbolic::substitute(sys_.dag, v, replace);
+            for (auto& t : b.terminations)
+                if (t.condition != kNoNode)
+                    t.condition = symbolic::substitute(sys_.dag, t.condition, replace);
         }
     for (auto& a : sys_.assertions)
         a.condition = symbolic::substitute(sys_.dag, a.condition, replace);
