@@ -37,9 +37,9 @@ class Causalizer {
 public:
     Causalizer(EquationSystem& sys, ReductionRules& rules, LinearForms& forms,
                const CausalSystem& system, std::int32_t max_tearing_block,
-               syntax::Diagnostics& diags, CausalStats& stats)
+               syntax::Diagnostics& diags, CausalStats& stats, const KnownBlt* known)
         : sys_(sys), rules_(rules), forms_(forms), cs_(system), max_tearing_(max_tearing_block), diags_(diags),
-          stats_(stats) {
+          stats_(stats), known_(known) {
         unknown_.assign(sys.symbols.size(), 0);
         mark_.assign(sys.symbols.size(), 0);
         for (std::int32_t s : cs_.column_symbol) unknown_[static_cast<std::size_t>(s)] = 1;
@@ -49,15 +49,20 @@ public:
         };
     }
 
-    std::optional<std::vector<Block>> run() {
+    std::optional<std::vector<Block>> run(std::vector<graph::Block>* order_out) {
         const graph::Bipartite& g = cs_.incidence;
         Stopwatch blt_time;
-        graph::Matching m = graph::maximum_matching(g, cs_.warm.var_of.empty() ? nullptr : &cs_.warm);
-        if (!m.perfect()) {
-            report_singular(m);
-            return std::nullopt;
+        std::vector<graph::Block> computed;
+        if (!known_) {
+            graph::Matching m =
+                graph::maximum_matching(g, cs_.warm.var_of.empty() ? nullptr : &cs_.warm);
+            if (!m.perfect()) {
+                report_singular(m);
+                return std::nullopt;
+            }
+            computed = graph::blt(g, m);
         }
-        std::vector<graph::Block> order = graph::blt(g, m);
+        const std::vector<graph::Block>& order = known_ ? known_->order : computed;
         stats_.blt_seconds = blt_time.seconds();
 
         Stopwatch tearing_time;
@@ -65,9 +70,18 @@ public:
         std::vector<Block> blocks;
         blocks.reserve(order.size());
         bool ok = true;
-        for (const graph::Block& b : order) {
-            std::optional<Block> block =
-                b.rows.size() == 1 ? scalar_block(b.rows[0], b.columns[0]) : loop_block(b);
+        for (std::size_t k = 0; k < order.size(); ++k) {
+            const graph::Block& b = order[k];
+            std::optional<Block> block;
+            if (const Block* ready = this->ready(k)) {
+                block = *ready;
+                if (ready->symbols.size() > 1) {
+                    stats_.loop_unknowns += static_cast<std::int64_t>(ready->symbols.size());
+                    stats_.torn_unknowns += static_cast<std::int64_t>(ready->tearing.size());
+                }
+            } else {
+                block = b.rows.size() == 1 ? scalar_block(b.rows[0], b.columns[0]) : loop_block(b);
+            }
             if (!block) {
                 ok = false;
                 continue;
@@ -81,10 +95,14 @@ public:
         }
         stats_.tearing_seconds = tearing_time.seconds();
         if (!ok) return std::nullopt;
+        if (order_out) *order_out = known_ ? known_->order : std::move(computed);
         return blocks;
     }
 
 private:
+    const Block* ready(std::size_t k) const {
+        return known_ && k < known_->ready.size() ? known_->ready[k] : nullptr;
+    }
     std::int32_t symbol(std::int32_t c) const {
         return cs_.column_symbol[static_cast<std::size_t>(c)];
     }
@@ -118,8 +136,9 @@ private:
     void build_solvable(const std::vector<graph::Block>& order) {
         std::vector<std::vector<std::int32_t>> rows(static_cast<std::size_t>(cs_.incidence.rows));
         std::vector<char> in_block(static_cast<std::size_t>(cs_.incidence.columns), 0);
-        for (const graph::Block& b : order) {
-            if (b.rows.size() < 2) continue;
+        for (std::size_t k = 0; k < order.size(); ++k) {
+            const graph::Block& b = order[k];
+            if (b.rows.size() < 2 || ready(k)) continue;
             for (std::int32_t c : b.columns) in_block[static_cast<std::size_t>(c)] = 1;
             for (std::int32_t r : b.rows)
                 for (std::int32_t c : cs_.incidence.row(r)) {
@@ -328,6 +347,7 @@ private:
     std::int32_t max_tearing_;
     syntax::Diagnostics& diags_;
     CausalStats& stats_;
+    const KnownBlt* known_;
     std::vector<char> unknown_;
     std::vector<char> mark_;
     std::function<bool(std::int32_t)> is_unknown_;
@@ -337,23 +357,45 @@ private:
 
 }  // namespace
 
+LinearForms::Entry& LinearForms::entry(std::uint64_t k) {
+    if (2 * (used_ + 1) > table_.size()) {
+        std::vector<Entry> old = std::move(table_);
+        table_.assign(std::max<std::size_t>(1024, 2 * old.size()), Entry{});
+        used_ = 0;
+        for (const Entry& e : old)
+            if (e.key != kEmpty) entry(e.key) = e;
+    }
+    const std::size_t mask = table_.size() - 1;
+    // Fibonacci hashing spreads keys that differ only in the residual's low bits.
+    std::size_t i = static_cast<std::size_t>((k * 0x9E3779B97F4A7C15ull) >> 20) & mask;
+    while (table_[i].key != kEmpty && table_[i].key != k) i = (i + 1) & mask;
+    if (table_[i].key == kEmpty) {
+        table_[i].key = k;
+        ++used_;
+    }
+    return table_[i];
+}
+
 std::optional<symbolic::LinearForm> LinearForms::get(symbolic::Dag& dag, NodeId residual,
                                                       std::int32_t s) {
-    const std::uint64_t k = key(residual, s);
-    if (auto it = forms_.find(k); it != forms_.end()) {
-        if (it->second.coefficient == symbolic::kNoNode) return std::nullopt;
-        return it->second;
+    Entry& e = entry(key(residual, s));
+    if (!e.has_form) {
+        auto lf = symbolic::linear_form(dag, residual, s);
+        e.form = lf ? *lf : symbolic::LinearForm{};
+        e.has_form = true;
     }
-    auto lf = symbolic::linear_form(dag, residual, s);
-    forms_.emplace(k, lf ? *lf : symbolic::LinearForm{});
-    return lf;
+    if (e.form.coefficient == symbolic::kNoNode) return std::nullopt;
+    return e.form;
 }
 
 std::optional<NodeId> LinearForms::solve(symbolic::Dag& dag, NodeId residual, std::int32_t s) {
     const std::uint64_t k = key(residual, s);
-    if (auto it = solutions_.find(k); it != solutions_.end()) {
-        if (it->second == symbolic::kNoNode) return std::nullopt;
-        return it->second;
+    {
+        const Entry& e = entry(k);
+        if (e.has_solution) {
+            if (e.solution == symbolic::kNoNode) return std::nullopt;
+            return e.solution;
+        }
     }
     NodeId value = symbolic::kNoNode;
     if (auto lf = get(dag, residual, s)) {
@@ -364,7 +406,9 @@ std::optional<NodeId> LinearForms::solve(symbolic::Dag& dag, NodeId residual, st
         else if (*c == 1.0) value = dag.neg(lf->rest);
         else if (*c != 0.0) value = dag.mul(dag.constant(-1.0 / *c), lf->rest);
     }
-    solutions_.emplace(k, value);
+    Entry& e = entry(k);  // get() may have grown the table
+    e.solution = value;
+    e.has_solution = true;
     if (value == symbolic::kNoNode) return std::nullopt;
     return value;
 }
@@ -372,8 +416,11 @@ std::optional<NodeId> LinearForms::solve(symbolic::Dag& dag, NodeId residual, st
 std::optional<std::vector<Block>> causalize(EquationSystem& sys, ReductionRules& rules,
                                             LinearForms& forms, const CausalSystem& system,
                                             std::int32_t max_tearing_block,
-                                            syntax::Diagnostics& diags, CausalStats& stats) {
-    return Causalizer(sys, rules, forms, system, max_tearing_block, diags, stats).run();
+                                            syntax::Diagnostics& diags, CausalStats& stats,
+                                            const KnownBlt* known,
+                                            std::vector<graph::Block>* order_out) {
+    return Causalizer(sys, rules, forms, system, max_tearing_block, diags, stats, known)
+        .run(order_out);
 }
 
 }  // namespace lbrm::dae::detail

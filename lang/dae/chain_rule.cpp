@@ -21,11 +21,15 @@ std::size_t size_of(const symbolic::Dag& dag, NodeId n) {
 
 SparseDerivative chain_rule(symbolic::Dag& dag, symbolic::DerivativeRules& rules, NodeId root,
                             const std::function<const SparseDerivative*(std::int32_t)>& derivative_of,
-                            bool& failed, std::vector<std::int32_t>& oversized) {
-    std::vector<std::int32_t> symbols;
-    symbolic::collect_symbols(dag, root, symbols);
+                            bool& failed, std::vector<std::int32_t>& oversized,
+                            const std::vector<std::int32_t>* symbols_of_root) {
+    std::vector<std::int32_t> collected;
+    if (!symbols_of_root) {
+        symbolic::collect_symbols(dag, root, collected);
+        symbols_of_root = &collected;
+    }
     SparseDerivative terms;
-    for (std::int32_t s : symbols) {
+    for (std::int32_t s : *symbols_of_root) {
         const SparseDerivative* ds = derivative_of(s);
         if (!ds || ds->empty()) continue;
         symbolic::Derivative p = symbolic::partial_derivative(dag, root, s, rules);

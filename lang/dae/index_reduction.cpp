@@ -292,7 +292,9 @@ IndexReduction reduce_index(EquationSystem& sys, std::vector<ScalarEquation>& eq
 
     // Dummy derivatives, with the Jacobian at the start point so that a selection singular there
     // is avoided.
-    const std::vector<double> start = start_point(sys);
+    // One point for every call (the selection asks for many entries of many small blocks:
+    // a copy per call would be quadratic); symbols added meanwhile are 0.
+    std::vector<double> start = start_point(sys);
     graph::DummyDerivativeInput in;
     in.system = &isys;
     in.pantelides = &pres;
@@ -304,10 +306,9 @@ IndexReduction reduce_index(EquationSystem& sys, std::vector<ScalarEquation>& eq
         symbolic::Derivative d =
             symbolic::partial_derivative(sys.dag, eq.residual, isys.symbol(column), rules);
         if (!d) return std::nan("");
-        std::vector<double> values = start;
-        values.resize(sys.symbols.size(), 0.0);
+        if (start.size() < sys.symbols.size()) start.resize(sys.symbols.size(), 0.0);
         symbolic::EvalPoint at;
-        at.symbols = values;
+        at.symbols = start;
         double v = symbolic::evaluate(sys.dag, d.node, at);
         return std::isfinite(v) ? v : std::nan("");
     };

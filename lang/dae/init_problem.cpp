@@ -17,6 +17,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 namespace lbrm::dae::detail {
 
 namespace {
@@ -41,7 +43,7 @@ graph::Bipartite rows_to_graph(std::int32_t columns,
 
 bool build_init_problem(Dae& dae, const Classified& cls, ReductionRules& rules, LinearForms& forms,
                         const ReduceOptions& options, syntax::Diagnostics& diags,
-                        PassReport& report) {
+                        PassReport& report, const DaeBlt* dae_blt) {
     EquationSystem& sys = dae.system;
     InitProblem& init = dae.init;
     init = InitProblem{};
@@ -150,60 +152,93 @@ bool build_init_problem(Dae& dae, const Classified& cls, ReductionRules& rules, 
         fixed_symbol.push_back(s);
     }
 
+    // The common case reuses the DAE's BLT: without initial equations, with fixed = true only on
+    // states and no unknowns besides the DAE's and the states, the rows are the DAE's (each
+    // extended by the states it uses) and one `x = start` row per fixed state. Every DAE column
+    // is then matched within the DAE's rows (its matching is perfect) and the states with
+    // fixed = false are the unmatched columns, exactly what the tiered matching below gives.
+    // The states' rows come first, then the DAE's blocks in their order (they are still the
+    // strongly connected components); a block without state derivatives is causalized as in the
+    // DAE and is copied, the others are causalized again with the derivatives as unknowns.
+    bool reuse = dae_blt != nullptr && sys.initial_equations.empty() &&
+                 dae_blt->order.size() == dae.blocks.size() &&
+                 static_cast<std::size_t>(n_columns) <= dae_blt->column_symbol.size() + dae.states.size();
+    if (reuse) {
+        for (std::int32_t s : fixed_symbol)
+            reuse = reuse && dae.roles[static_cast<std::size_t>(s)] == Role::State;
+        std::vector<char> covered(static_cast<std::size_t>(n_columns), 0);
+        for (std::int32_t s : dae_blt->column_symbol)
+            if (column_of[static_cast<std::size_t>(s)] >= 0)
+                covered[static_cast<std::size_t>(column_of[static_cast<std::size_t>(s)])] = 1;
+            else
+                reuse = false;
+        for (std::int32_t s : dae.states)
+            if (column_of[static_cast<std::size_t>(s)] >= 0)
+                covered[static_cast<std::size_t>(column_of[static_cast<std::size_t>(s)])] = 1;
+        for (char c : covered) reuse = reuse && c;
+    }
+
     // Tiered matching (see the top): columns non-states, then states without start, then
     // states with start; rows DAE + initial equations first, then the fixed start equations.
-    auto tier = [&](std::int32_t c) {
-        std::int32_t s = column_symbol[static_cast<std::size_t>(c)];
-        if (dae.roles[static_cast<std::size_t>(s)] != Role::State) return 0;
-        return sys.symbols[static_cast<std::size_t>(s)].start ? 2 : 1;
-    };
-    graph::Bipartite high = rows_to_graph(n_columns, rows, n_high);
-    graph::Matching m = graph::maximum_matching(high, nullptr, nullptr,
-                                                [&](std::int32_t c) { return tier(c) == 0; });
-    m = graph::maximum_matching(high, &m, nullptr, [&](std::int32_t c) { return tier(c) <= 1; });
-    m = graph::maximum_matching(high, &m);
-    graph::Bipartite full = rows_to_graph(n_columns, rows, rows.size());
-    m = graph::maximum_matching(full, &m);
-
-    // Over-determined: unmatched rows are left out (redundant, checked at run time).
-    graph::DulmageMendelsohn dm;
-    const bool square_matched = m.perfect();
-    if (!square_matched) dm = graph::dulmage_mendelsohn(full, m);
     auto equation = [&](std::int32_t id) -> const ScalarEquation& {
         return id < n_dae ? dae.equations[static_cast<std::size_t>(id)]
                           : init.equations[static_cast<std::size_t>(id - n_dae)];
     };
+    graph::Matching m;
+    graph::DulmageMendelsohn dm;
     std::vector<char> left_out(rows.size(), 0);
-    for (std::int32_t r : dm.free_rows) {
-        init.redundant_equations.push_back(r);
-        left_out[static_cast<std::size_t>(r)] = 1;
-    }
-    if (!init.redundant_equations.empty()) {
-        const ScalarEquation& first = equation(init.redundant_equations.front());
-        std::vector<std::int32_t> over_symbols;
-        for (std::int32_t c : dm.over_columns) over_symbols.push_back(column_symbol[static_cast<std::size_t>(c)]);
-        diags.warning("G031", first.span,
-                      fmt::format("initialization is over-determined: {} equation{} left out "
-                                  "(checked for consistency at the start time); the {} equations "
-                                  "involved determine only {}",
-                                  init.redundant_equations.size(),
-                                  init.redundant_equations.size() == 1 ? "" : "s",
-                                  dm.over_rows.size(), name_list(sys, over_symbols)));
-        for (std::size_t i = 0; i < init.redundant_equations.size() && i < kMaxNotes; ++i) {
-            const ScalarEquation& eq = equation(init.redundant_equations[i]);
-            const std::int32_t id = init.redundant_equations[i];
-            std::string what = static_cast<std::size_t>(id) >= n_high
-                                   ? fmt::format("left out the fixed start value of `{}`",
-                                                 sys.symbols[static_cast<std::size_t>(
-                                                     fixed_symbol[static_cast<std::size_t>(id) - n_high])].name)
-                                   : "left out " + describe_equation(sys, eq);
-            diags.note(eq.span, what);
+    if (reuse) {
+        for (std::int32_t s : dae.states)
+            if (!sys.symbols[static_cast<std::size_t>(s)].fixed)
+                dm.free_columns.push_back(column_of[static_cast<std::size_t>(s)]);
+        std::sort(dm.free_columns.begin(), dm.free_columns.end());
+    } else {
+        auto tier = [&](std::int32_t c) {
+            std::int32_t s = column_symbol[static_cast<std::size_t>(c)];
+            if (dae.roles[static_cast<std::size_t>(s)] != Role::State) return 0;
+            return sys.symbols[static_cast<std::size_t>(s)].start ? 2 : 1;
+        };
+        graph::Bipartite high = rows_to_graph(n_columns, rows, n_high);
+        m = graph::maximum_matching(high, nullptr, nullptr,
+                                                    [&](std::int32_t c) { return tier(c) == 0; });
+        m = graph::maximum_matching(high, &m, nullptr, [&](std::int32_t c) { return tier(c) <= 1; });
+        m = graph::maximum_matching(high, &m);
+        graph::Bipartite full = rows_to_graph(n_columns, rows, rows.size());
+        m = graph::maximum_matching(full, &m);
+
+        // Over-determined: unmatched rows are left out (redundant, checked at run time).
+        if (!m.perfect()) dm = graph::dulmage_mendelsohn(full, m);
+        for (std::int32_t r : dm.free_rows) {
+            init.redundant_equations.push_back(r);
+            left_out[static_cast<std::size_t>(r)] = 1;
         }
-        for (std::size_t i = 0, shown = 0; i < dm.over_rows.size() && shown < kMaxNotes; ++i) {
-            if (left_out[static_cast<std::size_t>(dm.over_rows[i])]) continue;
-            const ScalarEquation& eq = equation(dm.over_rows[i]);
-            diags.note(eq.span, "kept " + describe_equation(sys, eq));
-            ++shown;
+        if (!init.redundant_equations.empty()) {
+            const ScalarEquation& first = equation(init.redundant_equations.front());
+            std::vector<std::int32_t> over_symbols;
+            for (std::int32_t c : dm.over_columns) over_symbols.push_back(column_symbol[static_cast<std::size_t>(c)]);
+            diags.warning("G031", first.span,
+                          fmt::format("initialization is over-determined: {} equation{} left out "
+                                      "(checked for consistency at the start time); the {} equations "
+                                      "involved determine only {}",
+                                      init.redundant_equations.size(),
+                                      init.redundant_equations.size() == 1 ? "" : "s",
+                                      dm.over_rows.size(), name_list(sys, over_symbols)));
+            for (std::size_t i = 0; i < init.redundant_equations.size() && i < kMaxNotes; ++i) {
+                const ScalarEquation& eq = equation(init.redundant_equations[i]);
+                const std::int32_t id = init.redundant_equations[i];
+                std::string what = static_cast<std::size_t>(id) >= n_high
+                                       ? fmt::format("left out the fixed start value of `{}`",
+                                                     sys.symbols[static_cast<std::size_t>(
+                                                         fixed_symbol[static_cast<std::size_t>(id) - n_high])].name)
+                                       : "left out " + describe_equation(sys, eq);
+                diags.note(eq.span, what);
+            }
+            for (std::size_t i = 0, shown = 0; i < dm.over_rows.size() && shown < kMaxNotes; ++i) {
+                if (left_out[static_cast<std::size_t>(dm.over_rows[i])]) continue;
+                const ScalarEquation& eq = equation(dm.over_rows[i]);
+                diags.note(eq.span, "kept " + describe_equation(sys, eq));
+                ++shown;
+            }
         }
     }
 
@@ -245,15 +280,17 @@ bool build_init_problem(Dae& dae, const Classified& cls, ReductionRules& rules, 
     CausalSystem cs;
     std::vector<std::vector<std::int32_t>> kept_rows;
     // The tiered matching, renumbered to the kept rows, with each assumed row on its variable.
-    cs.warm.eq_of.assign(static_cast<std::size_t>(n_columns), -1);
+    if (!reuse) cs.warm.eq_of.assign(static_cast<std::size_t>(n_columns), -1);
     for (std::size_t r = 0; r < rows.size(); ++r) {
         if (left_out[r]) continue;
         const auto k = static_cast<std::int32_t>(cs.residuals.size());
         std::int32_t c = r < m.var_of.size() ? m.var_of[r] : rows[r].front();
-        cs.warm.var_of.push_back(c);
-        if (c >= 0) {
-            cs.warm.eq_of[static_cast<std::size_t>(c)] = k;
-            ++cs.warm.size;
+        if (!reuse) {
+            cs.warm.var_of.push_back(c);
+            if (c >= 0) {
+                cs.warm.eq_of[static_cast<std::size_t>(c)] = k;
+                ++cs.warm.size;
+            }
         }
         cs.residuals.push_back(residuals[r]);
         cs.equation_of.push_back(static_cast<std::int32_t>(r));
@@ -269,8 +306,32 @@ bool build_init_problem(Dae& dae, const Classified& cls, ReductionRules& rules, 
     cs.describe_row = [&](std::int32_t row) {
         return describe_equation(sys, equation(cs.equation_of[static_cast<std::size_t>(row)]));
     };
+    KnownBlt known;
+    if (reuse) {
+        // No row was left out, so rows keep their numbers: the start rows (one column each)
+        // first, then the DAE's blocks with their columns renumbered.
+        known.order.reserve(rows.size() - static_cast<std::size_t>(n_dae) + dae_blt->order.size());
+        known.ready.reserve(known.order.capacity());
+        for (std::size_t r = static_cast<std::size_t>(n_dae); r < rows.size(); ++r) {
+            known.order.push_back({{static_cast<std::int32_t>(r)}, {rows[r].front()}});
+            known.ready.push_back(nullptr);
+        }
+        for (std::size_t k = 0; k < dae_blt->order.size(); ++k) {
+            graph::Block b = dae_blt->order[k];
+            bool has_derivative = false;
+            for (std::int32_t& c : b.columns) {
+                const std::int32_t s = dae_blt->column_symbol[static_cast<std::size_t>(c)];
+                has_derivative = has_derivative ||
+                                 dae.roles[static_cast<std::size_t>(s)] == Role::StateDerivative;
+                c = column_of[static_cast<std::size_t>(s)];
+            }
+            known.order.push_back(std::move(b));
+            known.ready.push_back(has_derivative ? nullptr : &dae.blocks[k]);
+        }
+    }
     CausalStats stats;
-    auto blocks = causalize(sys, rules, forms, cs, options.max_tearing_block, diags, stats);
+    auto blocks = causalize(sys, rules, forms, cs, options.max_tearing_block, diags, stats,
+                            reuse ? &known : nullptr);
     init.unknowns = column_symbol;
     report.unknowns = n_columns;
     report.equations = static_cast<std::int64_t>(cs.residuals.size());

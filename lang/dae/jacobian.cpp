@@ -52,15 +52,17 @@ public:
     std::pair<SparseDerivative, SeedSet> of(NodeId value) {
         bool failed = false;
         oversized_.clear();
+        symbols_.clear();
+        symbolic::collect_symbols(dae_.system.dag, value, symbols_);
         SparseDerivative d = chain_rule(
             dae_.system.dag, rules_, value,
             [this](std::int32_t s) -> const SparseDerivative* {
                 return &d_[static_cast<std::size_t>(s)];
             },
-            failed, oversized_);
+            failed, oversized_, &symbols_);
         SeedSet numeric(oversized_.begin(), oversized_.end());
-        symbols_.clear();
-        symbolic::collect_symbols(dae_.system.dag, value, symbols_);
+        std::sort(numeric.begin(), numeric.end());
+        numeric.erase(std::unique(numeric.begin(), numeric.end()), numeric.end());
         for (std::int32_t s : symbols_) {
             merge_into(numeric, numeric_[static_cast<std::size_t>(s)]);
             // A partial derivative that could not be formed: everything that symbol depends on

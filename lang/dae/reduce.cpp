@@ -164,7 +164,9 @@ std::optional<Dae> reduce(flat::FlatModel model, syntax::Diagnostics& diags,
     };
     detail::CausalStats stats;
     detail::LinearForms forms;
-    auto blocks = detail::causalize(sys, rules, forms, cs, options.max_tearing_block, diags, stats);
+    detail::DaeBlt dae_blt;
+    auto blocks = detail::causalize(sys, rules, forms, cs, options.max_tearing_block, diags, stats,
+                                    nullptr, &dae_blt.order);
     {
         std::size_t largest = 0;
         if (blocks)
@@ -206,7 +208,9 @@ std::optional<Dae> reduce(flat::FlatModel model, syntax::Diagnostics& diags,
     {
         Stopwatch t;
         PassReport report;
-        bool ok = detail::build_init_problem(dae, cls, rules, forms, options, diags, report);
+        dae_blt.column_symbol = std::move(cs.column_symbol);
+        bool ok = detail::build_init_problem(dae, cls, rules, forms, options, diags, report,
+                                             &dae_blt);
         report.seconds = t.seconds();
         dae.passes.push_back(report);
         if (!ok || failed()) return std::nullopt;

@@ -10,6 +10,7 @@
 #include "lang/dae/dae.hpp"
 #include "lang/dae/reduce.hpp"
 #include "lang/graph/bipartite.hpp"
+#include "lang/graph/blt.hpp"
 #include "lang/symbolic/differentiate.hpp"
 #include "lang/symbolic/function_derivative.hpp"
 #include "lang/symbolic/print.hpp"
@@ -121,10 +122,12 @@ using SparseDerivative = std::vector<std::pair<std::int32_t, NodeId>>;
 /// with k factors each, built in O(k): quadratic over the chain. Entries larger than
 /// kMaxDerivativeSize (children over two levels) are dropped and their seeds appended to
 /// `oversized` (the caller treats them numerically), which keeps the pass linear.
+/// `symbols_of_root`: collect_symbols(root) when the caller has it already.
 inline constexpr std::size_t kMaxDerivativeSize = 64;
 SparseDerivative chain_rule(symbolic::Dag& dag, symbolic::DerivativeRules& rules, NodeId root,
                             const std::function<const SparseDerivative*(std::int32_t)>& derivative_of,
-                            bool& failed, std::vector<std::int32_t>& oversized);
+                            bool& failed, std::vector<std::int32_t>& oversized,
+                            const std::vector<std::int32_t>* symbols_of_root = nullptr);
 
 // ---------------------------------------------------------------------------------------------
 // Passes.
@@ -193,29 +196,60 @@ public:
     std::optional<NodeId> solve(symbolic::Dag& dag, NodeId residual, std::int32_t s);
 
 private:
+    // One open-addressing table for both (a node-based map allocated per entry and dominated
+    // the scalar blocks of large models).
+    struct Entry {
+        std::uint64_t key = kEmpty;
+        symbolic::LinearForm form;         ///< coefficient kNoNode: nonlinear
+        NodeId solution = symbolic::kNoNode;
+        bool has_form = false, has_solution = false;
+    };
+    static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
     static std::uint64_t key(NodeId residual, std::int32_t s) {
         return (static_cast<std::uint64_t>(residual) << 32) | static_cast<std::uint32_t>(s);
     }
-    std::unordered_map<std::uint64_t, symbolic::LinearForm> forms_;  // coefficient kNoNode: nonlinear
-    std::unordered_map<std::uint64_t, NodeId> solutions_;            // kNoNode: none
+    Entry& entry(std::uint64_t k);
+    std::vector<Entry> table_;  // size a power of two, at most half full
+    std::size_t used_ = 0;
+};
+
+/// A BLT known beforehand (the initialization problem reuses the DAE's, see init_problem.cpp):
+/// the blocks in solving order over the rows and columns of the CausalSystem, and by block a
+/// causalized Block to copy as it is (null: causalize that block).
+struct KnownBlt {
+    std::vector<graph::Block> order;
+    std::vector<const Block*> ready;
 };
 
 /// Perfect matching, BLT (Tarjan), then each block: scalar blocks solved with solve_for when
 /// explicit, loops torn (Cellier) with solvability from symbolic::solvability; linear loops
 /// become Linear blocks (matrix from total partial derivatives), the others Residual blocks.
-/// Reports G040-G049. Returns nullopt on error.
+/// Reports G040-G049. Returns nullopt on error. With `known`, its order replaces matching and
+/// BLT (it must be a valid BLT of `system`); `order_out`, if given, receives the BLT used, one
+/// graph::Block per returned Block.
 std::optional<std::vector<Block>> causalize(EquationSystem& sys, ReductionRules& rules,
                                             LinearForms& forms, const CausalSystem& system,
                                             std::int32_t max_tearing_block,
-                                            syntax::Diagnostics& diags, CausalStats& stats);
+                                            syntax::Diagnostics& diags, CausalStats& stats,
+                                            const KnownBlt* known = nullptr,
+                                            std::vector<graph::Block>* order_out = nullptr);
 
 /// dF/dy and dF/dy' of the Residual blocks' rows (dae.hpp), forward mode through the blocks.
 void build_jacobian(Dae& dae, ReductionRules& rules);
 
-/// Modelica 8.6 initialization (G030-G039). Returns false on error.
+/// The DAE's causalization as the initialization problem may reuse it: the columns of its
+/// CausalSystem (rows are Dae::equations) and the BLT that gave Dae::blocks.
+struct DaeBlt {
+    std::vector<std::int32_t> column_symbol;
+    std::vector<graph::Block> order;
+};
+
+/// Modelica 8.6 initialization (G030-G039). Returns false on error. `dae_blt` (optional) lets
+/// the common case (no initial equations, fixed start values only on states) take the DAE's
+/// BLT and copy its blocks instead of matching and causalizing again.
 bool build_init_problem(Dae& dae, const Classified& cls, ReductionRules& rules, LinearForms& forms,
                         const ReduceOptions& options, syntax::Diagnostics& diags,
-                        PassReport& report);
+                        PassReport& report, const DaeBlt* dae_blt = nullptr);
 
 /// Relations outside noEvent (and event-generating functions) of equations and when-conditions.
 void collect_zero_crossings(Dae& dae, const Classified& cls);

@@ -8,8 +8,8 @@
 // specially (Modelica allows, not requires, omitting its events).
 #include "lang/dae/reduce_internal.hpp"
 
-#include <unordered_map>
-#include <unordered_set>
+#include <cstdint>
+#include <vector>
 
 namespace lbrm::dae::detail {
 
@@ -17,7 +17,9 @@ namespace {
 
 class Collector {
 public:
-    Collector(Dae& dae, const Classified& cls) : dae_(dae), cls_(cls) {}
+    Collector(Dae& dae, const Classified& cls)
+        : dae_(dae), cls_(cls), visited_(dae.system.dag.size(), 0), added_(dae.system.dag.size(), 0),
+          memo_(dae.system.dag.size(), kUnknown) {}
 
     void walk(NodeId root) {
         if (root == symbolic::kNoNode) return;
@@ -26,7 +28,8 @@ public:
         while (!stack.empty()) {
             NodeId n = stack.back();
             stack.pop_back();
-            if (!visited_.insert(n).second) continue;
+            if (visited_[n]) continue;
+            visited_[n] = 1;
             const symbolic::Node& node = dag.node(n);
             if (node.kind == symbolic::Kind::Fn &&
                 static_cast<symbolic::Fn>(node.op) == symbolic::Fn::NoEvent)
@@ -35,7 +38,8 @@ public:
             if (node.kind == symbolic::Kind::Fn && triggers_events(static_cast<symbolic::Fn>(node.op)) &&
                 continuous(n))
                 add(n);
-            for (NodeId c : dag.children(n)) stack.push_back(c);
+            for (NodeId c : dag.children(n))
+                if (!visited_[c]) stack.push_back(c);
         }
     }
 
@@ -47,21 +51,24 @@ private:
     }
 
     void add(NodeId n) {
-        if (added_.insert(n).second) dae_.zero_crossings.push_back(n);
+        if (added_[n]) return;
+        added_[n] = 1;
+        dae_.zero_crossings.push_back(n);
     }
 
     // Does n depend on time or a continuous unknown (not through pre)? Iterative, memoized.
     bool continuous(NodeId root) {
         const symbolic::Dag& dag = dae_.system.dag;
-        if (auto it = memo_.find(root); it != memo_.end()) return it->second;
-        std::vector<std::pair<NodeId, bool>> stack{{root, false}};
+        if (memo_[root] != kUnknown) return memo_[root];
+        std::vector<std::pair<NodeId, bool>>& stack = stack_;
+        stack.assign(1, {root, false});
         while (!stack.empty()) {
             auto [n, expanded] = stack.back();
             stack.pop_back();
-            if (memo_.count(n)) continue;
+            if (memo_[n] != kUnknown) continue;
             const symbolic::Node& node = dag.node(n);
             if (node.kind == symbolic::Kind::Time) {
-                memo_[n] = true;
+                memo_[n] = 1;
                 continue;
             }
             if (node.kind == symbolic::Kind::Symbol) {
@@ -70,26 +77,29 @@ private:
             }
             if (node.kind == symbolic::Kind::Event &&
                 static_cast<symbolic::EventOp>(node.op) == symbolic::EventOp::Pre) {
-                memo_[n] = false;
+                memo_[n] = 0;
                 continue;
             }
             if (!expanded) {
                 stack.push_back({n, true});
                 for (NodeId c : dag.children(n))
-                    if (!memo_.count(c)) stack.push_back({c, false});
+                    if (memo_[c] == kUnknown) stack.push_back({c, false});
                 continue;
             }
-            bool any = false;
-            for (NodeId c : dag.children(n)) any = any || memo_[c];
+            std::int8_t any = 0;
+            for (NodeId c : dag.children(n)) any = static_cast<std::int8_t>(any | memo_[c]);
             memo_[n] = any;
         }
-        return memo_[root];
+        return memo_[root] == 1;
     }
 
+    static constexpr std::int8_t kUnknown = -1;
     Dae& dae_;
     const Classified& cls_;
-    std::unordered_set<NodeId> visited_, added_;
-    std::unordered_map<NodeId, bool> memo_;
+    // By node (the DAG does not grow while collecting).
+    std::vector<char> visited_, added_;
+    std::vector<std::int8_t> memo_;  // kUnknown, 0 or 1
+    std::vector<std::pair<NodeId, bool>> stack_;
 };
 
 }  // namespace
