@@ -88,18 +88,21 @@ enum class EventOp : std::uint8_t {
 };
 // clang-format on
 
+// Field order packs the struct into 40 bytes (no padding but 2 after `op`): the pool holds
+// millions of them.
 struct Node {
     Kind kind = Kind::Const;
     std::uint8_t op = 0;        ///< Fn, Cmp or EventOp, by kind
+    std::int32_t symbol = -1;   ///< Symbol
     std::uint32_t first = 0;    ///< first child in the child table
     std::uint32_t count = 0;    ///< number of children
     double value = 0;           ///< Const
-    std::int32_t symbol = -1;   ///< Symbol
     std::int32_t function = -1; ///< Call: into FlatModel::functions
     std::int32_t output = 0;    ///< Call: output slot
     std::int32_t element = 0;   ///< Call: element within the output
     std::int32_t shape = -1;    ///< Array: into the shape table
 };
+static_assert(sizeof(Node) == 40);
 
 /// A pool of hash-consed nodes. Node ids stay valid for the life of the Dag; nodes are never
 /// removed (a reduction creates garbage freely and lets the Dag go at the end).
