@@ -324,11 +324,14 @@ IndexReduction reduce_index(EquationSystem& sys, std::vector<ScalarEquation>& eq
         return out;
     }
     for (std::int32_t c : choice.always_violated) {
+        // c is the variable that is no state; the dummy derivative is its derivative column.
         const Symbol& s = sys.symbols[static_cast<std::size_t>(base_symbol(sys, isys.symbol(c)))];
+        const std::int32_t d = isys.derivative_column(c);
+        const std::int32_t dummy = isys.symbol(d >= 0 ? d : c);
         diags.warning("G014", s.span,
                       fmt::format("`{}` has stateSelect = always but cannot be a state: index "
                                   "reduction made `{}` a dummy derivative",
-                                  s.name, sys.symbols[static_cast<std::size_t>(isys.symbol(c))].name));
+                                  s.name, sys.symbols[static_cast<std::size_t>(dummy)].name));
     }
     for (std::int32_t c : choice.never_violated) {
         const Symbol& s = sys.symbols[static_cast<std::size_t>(isys.symbol(c))];

@@ -1,5 +1,6 @@
 // Names of symbols and equations in diagnostics and printouts (reduce_internal.hpp).
 #include "lang/dae/reduce_internal.hpp"
+#include "lang/expr/print.hpp"
 
 #include <fmt/format.h>
 
@@ -27,16 +28,34 @@ symbolic::PrintNames print_names(const EquationSystem& sys) {
     return names;
 }
 
-std::string residual_text(const EquationSystem& sys, NodeId residual, std::size_t max_chars) {
-    if (residual == symbolic::kNoNode) return "?";
-    std::string text = symbolic::to_string(sys.dag, residual, print_names(sys));
+namespace {
+
+std::string shortened(std::string text, std::size_t max_chars) {
     if (text.size() > max_chars) {
         // Cut at a UTF-8 boundary (names may hold quoted identifiers with any character).
         std::size_t cut = max_chars;
         while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
         text = text.substr(0, cut) + " ...";
     }
-    return text + " = 0";
+    return text;
+}
+
+}  // namespace
+
+std::string residual_text(const EquationSystem& sys, NodeId residual, std::size_t max_chars) {
+    if (residual == symbolic::kNoNode) return "?";
+    return shortened(symbolic::to_string(sys.dag, residual, print_names(sys)), max_chars) + " = 0";
+}
+
+std::string source_text(const EquationSystem& sys, const ScalarEquation& eq, std::size_t max_chars) {
+    if (eq.source < 0 || eq.order > 0 ||
+        static_cast<std::size_t>(eq.source) >= sys.model.equations.size())
+        return {};
+    const flat::Equation& source = sys.model.equations[static_cast<std::size_t>(eq.source)];
+    if (source.kind != flat::EquationKind::Equal || !source.lhs || !source.rhs) return {};
+    const expr::FlatNames names(sys.model);
+    return shortened(expr::to_string(*source.lhs, names) + " = " + expr::to_string(*source.rhs, names),
+                     max_chars);
 }
 
 std::string describe_equation(const EquationSystem& sys, const ScalarEquation& eq) {

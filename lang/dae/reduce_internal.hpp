@@ -103,6 +103,10 @@ symbolic::PrintNames print_names(const EquationSystem& sys);
 std::string residual_text(const EquationSystem& sys, NodeId residual, std::size_t max_chars = 120);
 /// "`x^2 - 4 = 0` in `a.b`" for a note about an equation.
 std::string describe_equation(const EquationSystem& sys, const ScalarEquation& eq);
+/// The flat equation `eq` comes from as the user wrote it (`2 * x = time`), shortened to about
+/// `max_chars`; empty when it has none (differentiated, generated) or is no `lhs = rhs`.
+std::string source_text(const EquationSystem& sys, const ScalarEquation& eq,
+                        std::size_t max_chars = 120);
 /// "`a`, `b`, `c` and 4 more".
 std::string name_list(const EquationSystem& sys, const std::vector<std::int32_t>& symbols,
                       std::size_t max_names = 8);

@@ -131,12 +131,19 @@ bool check_structure(const EquationSystem& sys, const std::vector<ScalarEquation
     std::vector<std::int32_t> over_rows;
     for (std::int32_t r : dm.over_rows) {
         if (g.row(r).empty()) {
+            // Named as written; what folding and alias elimination left of it is a note (the
+            // residual alone, `0 = 0`, would not tell the user which equation it was).
             const ScalarEquation& eq = equations[static_cast<std::size_t>(r)];
+            const std::string written = source_text(sys, eq);
+            const std::string where = eq.origin.empty() ? "" : fmt::format(" in `{}`", eq.origin);
             diags.error("G001", eq.span,
                         fmt::format("structurally singular (over-determined): equation {} has "
-                                    "no unknowns left (after folding parameters and eliminating "
-                                    "aliases)",
-                                    describe_equation(sys, eq)));
+                                    "no unknowns left",
+                                    written.empty() ? describe_equation(sys, eq)
+                                                    : fmt::format("`{}`{}", written, where)));
+            diags.note({}, fmt::format("after folding parameters and eliminating aliases it "
+                                            "is `{}`",
+                                            residual_text(sys, eq.residual)));
             continue;
         }
         over_rows.push_back(r);

@@ -145,6 +145,8 @@ TEST_CASE("two rigidly coupled inertias: one angle and speed pair, by stateSelec
         CHECK(r.dae->states.size() == 2);
         CHECK(r.has_code("G014"));
         CHECK(contains(r.text_of("G014"), "stateSelect = always"));
+        // The dummy named is a derivative, not the variable itself.
+        CHECK(contains(r.text_of("G014"), "made `der("));
     }
 }
 

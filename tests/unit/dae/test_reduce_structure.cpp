@@ -98,6 +98,9 @@ end Singular;
     CHECK(!r.dae);
     CHECK(r.has_code("G001"));
     CHECK(contains(r.text_of("G001"), "structurally singular"));
+    // Named as written, with what is left of it as a note.
+    CHECK(contains(r.text_of("G001"), "equation `2 * x = time` has no unknowns left"));
+    CHECK(contains(r.messages, "after folding parameters and eliminating aliases it is `2 - time = 0`"));
     CHECK(r.has_code("G002"));
     CHECK(contains(r.text_of("G002"), "`y`"));
 }
