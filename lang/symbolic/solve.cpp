@@ -6,6 +6,9 @@
 // identity-valued wrappers noEvent, smooth, homotopy (homotopy(a, b) is linear when both are).
 #include "lang/symbolic/solve.hpp"
 
+#include "lang/symbolic/dense_memo.hpp"
+#include "lang/symbolic/small_vector.hpp"
+
 #include <unordered_map>
 #include <vector>
 
@@ -21,13 +24,15 @@ struct Form {
 
 class LinearWalk {
 public:
-    LinearWalk(Dag& dag, std::int32_t s) : d_(dag), s_(s) {}
+    LinearWalk(Dag& dag, std::int32_t s, detail::DenseTable<Form>& memo)
+        : d_(dag), s_(s), memo_(memo) {}
 
     Form run(NodeId root) {
-        std::vector<NodeId> stack{root};
+        detail::SmallVector<NodeId, 32> stack;
+        stack.push_back(root);
         while (!stack.empty()) {
             const NodeId id = stack.back();
-            if (memo_.count(id)) {
+            if (memo_.lookup(id)) {
                 stack.pop_back();
                 continue;
             }
@@ -37,7 +42,7 @@ public:
             bool ready = true;
             if (!leaf) {
                 for (NodeId c : d_.children(id)) {
-                    if (!memo_.count(c)) {
+                    if (!memo_.lookup(c)) {
                         stack.push_back(c);
                         ready = false;
                     }
@@ -45,9 +50,9 @@ public:
             }
             if (!ready) continue;
             stack.pop_back();
-            memo_.emplace(id, leaf ? classify_leaf(id) : combine(id));
+            memo_.set(id, leaf ? classify_leaf(id) : combine(id));
         }
-        return memo_.at(root);
+        return *memo_.lookup(root);
     }
 
 private:
@@ -59,18 +64,20 @@ private:
 
     // The coefficient and rest of a child, a free child being 0 * s + child.
     std::pair<NodeId, NodeId> parts(NodeId child) const {
-        const Form& f = memo_.at(child);
+        const Form& f = form(child);
         if (f.cls == Form::Class::Free) return {d_.zero(), child};
         return {f.coefficient, f.rest};
     }
 
+    const Form& form(NodeId child) const { return *memo_.lookup(child); }
+
     Form combine(NodeId id) {
         const Node n = d_.node(id);
-        const auto span = d_.children(id);
-        const std::vector<NodeId> ch(span.begin(), span.end());
+        detail::SmallVector<NodeId, 8> ch;  // a copy: creating nodes may move the child table
+        for (NodeId c : d_.children(id)) ch.push_back(c);
         int dependent = 0, nonlinear = 0;
         for (NodeId c : ch) {
-            const auto cls = memo_.at(c).cls;
+            const auto cls = form(c).cls;
             dependent += cls != Form::Class::Free;
             nonlinear += cls == Form::Class::Nonlinear;
         }
@@ -79,7 +86,7 @@ private:
         if (nonlinear > 0) return bad;
         switch (n.kind) {
         case Kind::Add: {
-            std::vector<NodeId> coefficients, rests;
+            detail::SmallVector<NodeId, 8> coefficients, rests;
             for (NodeId c : ch) {
                 auto [a, b] = parts(c);
                 coefficients.push_back(a);
@@ -89,10 +96,10 @@ private:
         }
         case Kind::Mul: {
             if (dependent > 1) return bad;  // s * s, s * f(s)
-            std::vector<NodeId> others;
+            detail::SmallVector<NodeId, 8> others;
             NodeId a = kNoNode, b = kNoNode;
             for (NodeId c : ch) {
-                if (memo_.at(c).cls == Form::Class::Free) {
+                if (form(c).cls == Form::Class::Free) {
                     others.push_back(c);
                 } else {
                     std::tie(a, b) = parts(c);
@@ -102,7 +109,7 @@ private:
             return {Form::Class::Linear, d_.mul(k, a), d_.mul(k, b)};
         }
         case Kind::If: {
-            if (memo_.at(ch[0]).cls != Form::Class::Free) return bad;
+            if (form(ch[0]).cls != Form::Class::Free) return bad;
             auto [a1, b1] = parts(ch[1]);
             auto [a2, b2] = parts(ch[2]);
             return {Form::Class::Linear, d_.if_then_else(ch[0], a1, a2),
@@ -114,7 +121,7 @@ private:
                 auto [a, b] = parts(ch[0]);
                 return {Form::Class::Linear, d_.fn(Fn::NoEvent, a), d_.fn(Fn::NoEvent, b)};
             }
-            if (f == Fn::Smooth && memo_.at(ch[0]).cls == Form::Class::Free) {
+            if (f == Fn::Smooth && form(ch[0]).cls == Form::Class::Free) {
                 auto [a, b] = parts(ch[1]);
                 return {Form::Class::Linear, d_.fn(Fn::Smooth, ch[0], a), d_.fn(Fn::Smooth, ch[0], b)};
             }
@@ -133,7 +140,7 @@ private:
 
     Dag& d_;
     std::int32_t s_;
-    std::unordered_map<NodeId, Form> memo_;
+    detail::DenseTable<Form>& memo_;
 };
 
 bool depends_on_time(const Dag& dag, NodeId root) {
@@ -155,7 +162,8 @@ bool depends_on_time(const Dag& dag, NodeId root) {
 }  // namespace
 
 std::optional<LinearForm> linear_form(Dag& dag, NodeId root, std::int32_t s) {
-    LinearWalk walk(dag, s);
+    detail::Lease<detail::DenseTable<Form>> memo;  // linear_form runs per equation and symbol
+    LinearWalk walk(dag, s, memo.get());
     const Form f = walk.run(root);
     switch (f.cls) {
     case Form::Class::Free: return LinearForm{dag.zero(), root};
