@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <unordered_map>
 
 namespace lbrm::dae::detail {
@@ -159,6 +160,74 @@ std::vector<double> start_point(const EquationSystem& sys) {
     return v;
 }
 
+// The derivatives that occur in the continuous rows, ordered by derivative chain. A chain
+// links v to x through an equation `v = der(x)` (a row whose only continuous unknowns are v and
+// der(x)): its root is the variable at the start, a derivative's place is how many steps
+// (derivatives and such equations) it is from the root. Sorted by (root, place, symbol).
+std::vector<std::int32_t> chain_order(const EquationSystem& sys,
+                                      const std::vector<ScalarEquation>& equations,
+                                      const Classified& cls, const std::vector<char>& discrete_row) {
+    const std::size_t n = sys.symbols.size();
+    std::vector<std::int32_t> partner(n, -1);  // v -> x for `v = der(x)`
+    std::vector<char> seen(n, 0);
+    std::vector<std::int32_t> derivatives, continuous;
+    for (std::size_t r = 0; r < equations.size(); ++r) {
+        if (discrete_row[r]) continue;
+        continuous.clear();
+        for (std::int32_t s : cls.incidence[r]) {
+            if (cls.of(s) != SymbolClass::Continuous) continue;
+            continuous.push_back(s);
+            if (sys.symbols[static_cast<std::size_t>(s)].kind == SymbolKind::Derivative &&
+                !seen[static_cast<std::size_t>(s)]) {
+                seen[static_cast<std::size_t>(s)] = 1;
+                derivatives.push_back(s);
+            }
+        }
+        if (continuous.size() != 2) continue;
+        for (int k = 0; k < 2; ++k) {
+            const std::int32_t v = continuous[static_cast<std::size_t>(k)];
+            const std::int32_t d = continuous[static_cast<std::size_t>(1 - k)];
+            const Symbol& dv = sys.symbols[static_cast<std::size_t>(d)];
+            if (sys.symbols[static_cast<std::size_t>(v)].kind != SymbolKind::Derivative &&
+                dv.kind == SymbolKind::Derivative && partner[static_cast<std::size_t>(v)] < 0 &&
+                dv.derivative_of != v)
+                partner[static_cast<std::size_t>(v)] = dv.derivative_of;
+        }
+    }
+    // Root and place of each variable, following partners (bounded: a cycle of partners, which
+    // `w = der(phi); phi = der(w)` would make, stops after n steps).
+    auto root_of = [&](std::int32_t s, std::int32_t& place) {
+        place = 0;
+        for (std::size_t guard = 0; guard < n; ++guard) {
+            const std::int32_t b = base_symbol(sys, s);
+            place += static_cast<std::int32_t>(guard == 0 ? 0 : 1);
+            for (std::int32_t t = s; t != b; t = sys.symbols[static_cast<std::size_t>(t)].derivative_of)
+                ++place;
+            const std::int32_t p = partner[static_cast<std::size_t>(b)];
+            if (p < 0) return b;
+            s = p;
+        }
+        return s;
+    };
+    struct Key {
+        std::int32_t root, place, symbol;
+    };
+    std::vector<Key> keys;
+    keys.reserve(derivatives.size());
+    for (std::int32_t d : derivatives) {
+        std::int32_t place = 0;
+        const std::int32_t root = root_of(d, place);
+        keys.push_back({root, place, d});
+    }
+    std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+        return std::tie(a.root, a.place, a.symbol) < std::tie(b.root, b.place, b.symbol);
+    });
+    std::vector<std::int32_t> out;
+    out.reserve(keys.size());
+    for (const Key& k : keys) out.push_back(k.symbol);
+    return out;
+}
+
 }  // namespace
 
 IndexReduction reduce_index(EquationSystem& sys, std::vector<ScalarEquation>& equations,
@@ -180,6 +249,13 @@ IndexReduction reduce_index(EquationSystem& sys, std::vector<ScalarEquation>& eq
         if (cls.of(static_cast<std::int32_t>(s)) == SymbolClass::Continuous &&
             sys.symbols[s].kind != SymbolKind::Derivative)
             isys.add_column(static_cast<std::int32_t>(s));
+    // Derivative columns in the order of their derivative chains (see chain_order): among equal
+    // stateSelect priorities the dummy derivatives are chosen by column, so a chain's
+    // derivatives come together and the levels choose consistently: a dummy der(w) with
+    // `w = der(phi)` at one level makes der(phi) the first candidate of the next, which keeps
+    // an angle and its own speed together as states (two rigidly coupled inertias: one
+    // inertia's angle and speed, not the first's angle and the second's speed).
+    for (std::int32_t d : chain_order(sys, equations, cls, discrete_row)) isys.add_column_chain(d);
     for (std::int32_t d : cls.alias_derivatives) isys.add_column_chain(d);
     const std::size_t n_original = equations.size();
     for (std::size_t r = 0; r < n_original; ++r)

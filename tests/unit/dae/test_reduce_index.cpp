@@ -117,6 +117,16 @@ TEST_CASE("two rigidly coupled inertias: one angle and speed pair, by stateSelec
         CHECK(r.names(r.dae->dummy_derivatives) == std::vector<std::string>{"der(phi1)", "der(w1)"});
         CHECK(residual_at(r, {0.3, -1.5}) < 1e-9);
     }
+    SUBCASE("no stateSelect: the angle and speed of one inertia, not a mix of both") {
+        Reduced r = coupled("default", "default");
+        INFO(r.messages);
+        REQUIRE(r.dae);
+        const auto states = r.names(r.dae->states);
+        const bool second = states == std::vector<std::string>{"phi2", "w2"};
+        const bool first = states == std::vector<std::string>{"phi1", "w1"};
+        CHECK((first || second));
+        CHECK(residual_at(r, {0.3, -1.5}) < 1e-9);
+    }
     SUBCASE("prefer on the first") {
         Reduced r = coupled("prefer", "default");
         INFO(r.messages);
