@@ -1,8 +1,10 @@
 // Hash-consed node pool and the canonical-form constructors (rules in dag.hpp).
 //
-// Interning: a candidate node is appended tentatively (node + children at the end of the child
-// table) and looked up by id in a table whose hash and equality read the node contents; a hit
-// pops the candidate again. So interning is O(children) with no temporary key objects.
+// Interning: the candidate (node fields + children span) is hashed and looked up first, in a
+// table whose slots hold id and hash, so a probe touches a stored node only on a hash match;
+// only a new node is appended. So interning is O(children) with no temporary key objects.
+// The constructors gather terms in inline buffers (small_vector.hpp) and take shortcuts for the
+// commonest two-term sums and products, which produce exactly what the general path would.
 #include "lang/symbolic/dag.hpp"
 
 #include "lang/symbolic/elementary.hpp"
