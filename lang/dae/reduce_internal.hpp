@@ -81,6 +81,14 @@ public:
     std::optional<std::int32_t> time_derivative(std::int32_t s) override;
     const symbolic::FunctionDerivative* function_derivative(std::int32_t f,
                                                             std::string& why) override;
+    /// zeroDerivative inputs: the annotated derivative holds only while they do not vary.
+    bool needs_zero_derivative(std::int32_t f, std::size_t k) override {
+        return deriver_.needs_zero_derivative(f, k);
+    }
+    const symbolic::FunctionDerivative* function_derivative_for_call(
+        std::int32_t f, const std::vector<bool>& nonzero, std::string& why) override {
+        return deriver_.derive_for_call(f, nonzero, why);
+    }
     bool is_discrete(std::int32_t s) const override;
 
     std::function<void(std::int32_t derivative_symbol)> on_new_derivative;
