@@ -23,6 +23,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <unordered_map>
 
 namespace lbrm::dae::detail {
@@ -366,8 +367,9 @@ LinearForms::Entry& LinearForms::entry(std::uint64_t k) {
             if (e.key != kEmpty) entry(e.key) = e;
     }
     const std::size_t mask = table_.size() - 1;
-    // Fibonacci hashing spreads keys that differ only in the residual's low bits.
-    std::size_t i = static_cast<std::size_t>((k * 0x9E3779B97F4A7C15ull) >> 20) & mask;
+    // Fibonacci hashing: the top bits of the product depend on every bit of the key.
+    const int bits = std::countr_zero(table_.size());
+    std::size_t i = static_cast<std::size_t>((k * 0x9E3779B97F4A7C15ull) >> (64 - bits));
     while (table_[i].key != kEmpty && table_[i].key != k) i = (i + 1) & mask;
     if (table_[i].key == kEmpty) {
         table_[i].key = k;
