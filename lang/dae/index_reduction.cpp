@@ -432,7 +432,7 @@ IndexReduction reduce_index(EquationSystem& sys, std::vector<ScalarEquation>& eq
                                   "as dummy derivatives among the candidates {}, because the "
                                   "Jacobian at the start point is regular for that choice; the "
                                   "choice is static and may become singular later in the "
-                                  "simulation",
+                                  "simulation (unsupported: dynamic state selection)",
                                   name_list(sys, chosen, 12), name_list(sys, names, 12)));
     }
     report.detail += fmt::format(", {} states, {} dummy derivatives", out.states.size(),
