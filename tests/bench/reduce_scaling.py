@@ -125,11 +125,11 @@ equation
 end Chain;
 """
 
-# family: (template, scalar equations per cell (approximate, to choose n), states per cell)
+# family: (template, flat scalar equations per cell (to choose n for N equations), states per cell)
 FAMILIES = {
-    "first_order": (FIRST_ORDER, 3, 1),
-    "mass_spring": (MASS_SPRING, 9, 2),
-    "gear_chain": (GEAR_CHAIN, 30, 2),
+    "first_order": (FIRST_ORDER, 2, 1),
+    "mass_spring": (MASS_SPRING, 7, 2),
+    "gear_chain": (GEAR_CHAIN, 31, 2),
 }
 
 TIME_LINE = re.compile(r"^time\s+(\S+)\s+([0-9.]+)\s+s\s*$")
