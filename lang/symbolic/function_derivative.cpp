@@ -573,8 +573,15 @@ const FunctionDerivative* FunctionDeriver::derive_algorithm(std::int32_t f, std:
     if (!bd.body(body, out.body))
         return failure(fmt::format("cannot differentiate `{}`: {}", src.name, bd.why));
 
-    fd.function = static_cast<std::int32_t>(model_.functions.size());
-    model_.functions.push_back(std::move(out));
+    // Lowering and reduction each own a deriver on the same model: when the other one derived f
+    // already, its `f.$der` (the same function: there is one per f) is reused, not appended twice.
+    fd.function = -1;
+    for (std::size_t i = 0; i < model_.functions.size() && fd.function < 0; ++i)
+        if (model_.functions[i].name == out.name) fd.function = static_cast<std::int32_t>(i);
+    if (fd.function < 0) {
+        fd.function = static_cast<std::int32_t>(model_.functions.size());
+        model_.functions.push_back(std::move(out));
+    }
     return &algorithm_derived_.insert_or_assign(f, std::move(fd)).first->second;
 }
 

@@ -280,3 +280,28 @@ end DerAlias;
     CHECK(ev.alias_value(r.symbol("x2")) == doctest::Approx(std::cos(0.4)));
     CHECK(ev.get(r.symbol("der(x1)")) == doctest::Approx(std::cos(0.4)));
 }
+
+TEST_CASE("a function derived by lowering and again by index reduction is in the model once") {
+    // der(f(x)) is expanded while lowering; f(x) = sin(time) is differentiated by Pantelides.
+    Reduced r = reduce_source(R"(
+model Dup
+  function f
+    input Real u;
+    output Real v;
+  algorithm
+    v := u ^ 3 + u;
+  end f;
+  Real x(start = 0), y, z;
+equation
+  der(x) = y;
+  f(x) = sin(time);
+  z = der(f(x)) + y;
+end Dup;
+)",
+                              "Dup");
+    INFO(r.messages);
+    REQUIRE(r.dae);
+    int derived = 0;
+    for (const auto& fn : r.dae->system.model.functions) derived += fn.name == "Dup.f.$der" ? 1 : 0;
+    CHECK(derived == 1);
+}
