@@ -83,11 +83,6 @@ std::optional<std::int32_t> ReductionRules::time_derivative(std::int32_t s) {
     return d;
 }
 
-const symbolic::FunctionDerivative* ReductionRules::function_derivative(std::int32_t f,
-                                                                       std::string& why) {
-    return deriver_.derive(f, why);
-}
-
 bool ReductionRules::is_discrete(std::int32_t s) const {
     const Symbol& sym = sys_.symbols[static_cast<std::size_t>(s)];
     if (sym.kind == SymbolKind::Discrete) return true;

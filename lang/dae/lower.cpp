@@ -47,11 +47,6 @@ std::optional<std::int32_t> SystemDerivativeRules::time_derivative(std::int32_t 
     return std::nullopt;
 }
 
-const symbolic::FunctionDerivative* SystemDerivativeRules::function_derivative(std::int32_t f,
-                                                                              std::string& why) {
-    return deriver_.derive(f, why);
-}
-
 bool SystemDerivativeRules::is_discrete(std::int32_t s) const {
     auto k = system_.symbols[static_cast<std::size_t>(s)].kind;
     return k == SymbolKind::Discrete || k == SymbolKind::Parameter;

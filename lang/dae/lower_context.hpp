@@ -69,26 +69,15 @@ private:
 /// Differentiation rules over the symbols of an equation system: der of an unknown (or of a
 /// derivative, or of an input) is its derivative symbol; parameters and discrete symbols are
 /// constant between events; user functions are derived by a FunctionDeriver on the system's model.
-class SystemDerivativeRules : public symbolic::DerivativeRules {
+class SystemDerivativeRules : public symbolic::FunctionDeriverRules {
 public:
     explicit SystemDerivativeRules(EquationSystem& system)
-        : system_(system), deriver_(system.model) {}
+        : symbolic::FunctionDeriverRules(system.model), system_(system) {}
     std::optional<std::int32_t> time_derivative(std::int32_t s) override;
-    const symbolic::FunctionDerivative* function_derivative(std::int32_t f,
-                                                            std::string& why) override;
-    /// zeroDerivative inputs: the annotated derivative holds only while they do not vary.
-    bool needs_zero_derivative(std::int32_t f, std::size_t k) override {
-        return deriver_.needs_zero_derivative(f, k);
-    }
-    const symbolic::FunctionDerivative* function_derivative_for_call(
-        std::int32_t f, const std::vector<bool>& nonzero, std::string& why) override {
-        return deriver_.derive_for_call(f, nonzero, why);
-    }
     bool is_discrete(std::int32_t s) const override;
 
 private:
     EquationSystem& system_;
-    symbolic::FunctionDeriver deriver_;
 };
 
 /// A lowered value: a scalar (dims empty, one element) or an array in row-major order.

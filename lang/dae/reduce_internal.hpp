@@ -75,20 +75,11 @@ std::int32_t base_symbol(const EquationSystem& sys, std::int32_t s);
 /// DerivativeRules of one system: der(s) is the symbol `der(s)` (created on demand, reported to
 /// `on_new_derivative`), parameters, inputs and discrete variables have derivative 0, user
 /// functions are derived by FunctionDeriver (annotation or derived algorithm).
-class ReductionRules final : public symbolic::DerivativeRules {
+class ReductionRules final : public symbolic::FunctionDeriverRules {
 public:
-    explicit ReductionRules(EquationSystem& sys) : sys_(sys), deriver_(sys.model) {}
+    explicit ReductionRules(EquationSystem& sys)
+        : symbolic::FunctionDeriverRules(sys.model), sys_(sys) {}
     std::optional<std::int32_t> time_derivative(std::int32_t s) override;
-    const symbolic::FunctionDerivative* function_derivative(std::int32_t f,
-                                                            std::string& why) override;
-    /// zeroDerivative inputs: the annotated derivative holds only while they do not vary.
-    bool needs_zero_derivative(std::int32_t f, std::size_t k) override {
-        return deriver_.needs_zero_derivative(f, k);
-    }
-    const symbolic::FunctionDerivative* function_derivative_for_call(
-        std::int32_t f, const std::vector<bool>& nonzero, std::string& why) override {
-        return deriver_.derive_for_call(f, nonzero, why);
-    }
     bool is_discrete(std::int32_t s) const override;
 
     std::function<void(std::int32_t derivative_symbol)> on_new_derivative;
@@ -100,7 +91,6 @@ public:
 
 private:
     EquationSystem& sys_;
-    symbolic::FunctionDeriver deriver_;
 };
 
 // ---------------------------------------------------------------------------------------------

@@ -62,4 +62,25 @@ private:
     std::set<std::int32_t> in_progress_;  ///< algorithms being derived (recursion guard)
 };
 
+/// DerivativeRules whose user functions are derived by a FunctionDeriver on one model; the
+/// caller still says what a symbol's time derivative is and which symbols are discrete.
+class FunctionDeriverRules : public DerivativeRules {
+public:
+    explicit FunctionDeriverRules(flat::FlatModel& model) : deriver_(model) {}
+    const FunctionDerivative* function_derivative(std::int32_t f, std::string& why) override {
+        return deriver_.derive(f, why);
+    }
+    bool needs_zero_derivative(std::int32_t f, std::size_t k) override {
+        return deriver_.needs_zero_derivative(f, k);
+    }
+    const FunctionDerivative* function_derivative_for_call(std::int32_t f,
+                                                           const std::vector<bool>& nonzero,
+                                                           std::string& why) override {
+        return deriver_.derive_for_call(f, nonzero, why);
+    }
+
+private:
+    FunctionDeriver deriver_;
+};
+
 }  // namespace lbrm::symbolic
