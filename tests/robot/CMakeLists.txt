@@ -1,0 +1,33 @@
+# Physics cross-checks against an independent library, Orocos KDL (Debian: liborocos-kdl-dev).
+find_program(LBRM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)  # Debian's, with numpy, scipy
+set(robots ${PROJECT_SOURCE_DIR}/../shared/robots)
+
+# Chain files of two reference arms (fixture robot_chains, also for tests/bench's
+# robot_dynamics_peer check): the iiwa's URDF has no masses, so its links get synthetic ones.
+add_test(NAME robot.chain_iiwa14
+         COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/urdf_chain.py
+                 ${robots}/lbr_iiwa_14_r820.urdf --tip tool0 --fill-inertia 1
+                 --chain ${CMAKE_CURRENT_BINARY_DIR}/iiwa14.chain)
+add_test(NAME robot.chain_gen3
+         COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/urdf_chain.py
+                 ${robots}/kinova_gen3_7dof_GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf
+                 --chain ${CMAKE_CURRENT_BINARY_DIR}/gen3.chain)
+set_tests_properties(robot.chain_iiwa14 robot.chain_gen3 PROPERTIES LABELS robot
+                     FIXTURES_SETUP robot_chains TIMEOUT 60)
+
+# Optional: without KDL the cross-checks are left out; lbrm itself never needs it.
+find_package(orocos_kdl CONFIG QUIET)
+if(NOT orocos_kdl_FOUND)
+    message(STATUS "orocos_kdl not found (Debian: liborocos-kdl-dev): robot.inverse_dynamics "
+                   "is left out")
+    return()
+endif()
+
+add_executable(kdl_inverse_dynamics kdl_inverse_dynamics.cpp)
+target_include_directories(kdl_inverse_dynamics PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(kdl_inverse_dynamics PRIVATE ${orocos_kdl_LIBRARIES} Eigen3::Eigen)
+
+add_test(NAME robot.inverse_dynamics
+         COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_inverse_dynamics.py
+                 --kdl $<TARGET_FILE:kdl_inverse_dynamics> --lbrm $<TARGET_FILE:lbrm>)
+set_tests_properties(robot.inverse_dynamics PROPERTIES LABELS robot TIMEOUT 300)
