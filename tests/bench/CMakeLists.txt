@@ -30,3 +30,22 @@ add_test(NAME bench.sim_speed_smoke
          COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sim_speed.py --lbrm $<TARGET_FILE:lbrm>
                  --peer $<TARGET_FILE:sim_speed_peer> --smoke)
 set_tests_properties(bench.sim_speed_smoke PROPERTIES LABELS bench TIMEOUT 120)
+
+# Hand-coded rigid-body dynamics of a 7-DOF arm (RNEA, ABA with Eigen), the peer of the arm's
+# residual evaluation; compiled with -O2 like the others. With KDL (liborocos-kdl-dev) its check
+# also compares with KDL's solvers and its timing mode times them too.
+add_executable(robot_dynamics_peer robot_dynamics_peer.cpp robot_dynamics_peer_algorithms.cpp)
+target_include_directories(robot_dynamics_peer PRIVATE ${PROJECT_SOURCE_DIR}/tests/robot)
+target_link_libraries(robot_dynamics_peer PRIVATE Eigen3::Eigen)
+set_source_files_properties(robot_dynamics_peer.cpp robot_dynamics_peer_algorithms.cpp PROPERTIES COMPILE_OPTIONS "-O2")
+find_package(orocos_kdl CONFIG QUIET)
+if(orocos_kdl_FOUND)
+    target_compile_definitions(robot_dynamics_peer PRIVATE LBRM_HAVE_KDL)
+    target_include_directories(robot_dynamics_peer PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+    target_link_libraries(robot_dynamics_peer PRIVATE ${orocos_kdl_LIBRARIES})
+endif()
+add_test(NAME bench.robot_dynamics_peer_check
+         COMMAND robot_dynamics_peer --check ${CMAKE_BINARY_DIR}/tests/robot/iiwa14.chain
+                 ${CMAKE_BINARY_DIR}/tests/robot/gen3.chain)
+set_tests_properties(bench.robot_dynamics_peer_check PROPERTIES LABELS bench TIMEOUT 60
+                     FIXTURES_REQUIRED robot_chains)
