@@ -5,8 +5,8 @@ For random joint states (q, qd, qdd) with a fixed seed, each URDF chain (urdf_ch
 turned into an lbr model whose joints follow q + qd*time + qdd*time^2/2, driven by torque
 sources whose inputs are left free; `lbrm run` to 1 ms gives the drives' torques at t = 0,
 which must equal KDL's recursive Newton-Euler torques (kdl_inverse_dynamics) to
-|lbrm - kdl| <= TOL * max(1, |kdl|). The tip position of the model (the last frame's r_0) is
-compared with KDL's forward kinematics the same way.
+|lbrm - kdl| <= TOL * max(1, |kdl|). The tip frame of the model (the last frame's r_0 and the
+orientation R.T, world to tip) is compared with KDL's forward kinematics the same way.
 
 A second, lbrm-independent half checks the data the lbr emitter writes: a small numpy
 Newton-Euler on exactly that data (origins as rpy rotation matrices, link inertias rotated into
@@ -23,6 +23,7 @@ Usage: test_inverse_dynamics.py --kdl PATH [--lbrm PATH] [--samples N] [--seed S
 """
 import argparse
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -40,6 +41,7 @@ GRAVITY = np.array([0.0, 0.0, -9.81])
 # (label, URDF, tip link, synthetic inertia seed for links without <inertial>)
 CASES = [
     ("iiwa14", "lbr_iiwa_14_r820.urdf", "tool0", "1"),
+    ("iiwa14_link7", "lbr_iiwa_14_r820.urdf", "link_7", "1"),
     ("gen3", "kinova_gen3_7dof_GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf", "end_effector_link",
      None),
 ]
@@ -131,25 +133,31 @@ def kdl(kdl_path, chain_file, rows, *flags):
 
 
 def lbrm_torques(lbrm, chain, row, workdir, label, index):
-    """(torques at t = 0, tip position at t = 0 or None) of the prescribed-motion model."""
+    """(torques at t = 0, tip frame at t = 0 as x y z and R.T row by row) of the
+    prescribed-motion model."""
     name = f"{label.capitalize()}Id{index}"
     model = os.path.join(workdir, name + ".lbr")
     mat = os.path.join(workdir, name + ".mat")
     with open(model, "w", encoding="utf-8") as f:
         f.write(urdf_chain.lbr_model(chain, name, prescribed=row))
-    last = len(chain["segments"])
+    n = len(row[0])
+    last = chain["segments"][-1]
+    frame = (f"joint{n}" if last["type"] in urdf_chain.MOVABLE
+             else f"origin{len(chain['segments'])}") + ".frame_b"
     cmd = [lbrm, "run", model, "--stop-time", "1e-3", "--intervals", "1", "-o", mat,
            "--output-variable", r"drive[0-9]+\.tau",
-           "--output-variable", rf"origin{last}\.frame_b\.r_0\[[0-9]\]"]
+           "--output-variable", re.escape(frame) + r"\.(r_0|R\.T)\[.*"]
     out = subprocess.run(cmd, capture_output=True, text=True, check=False)
     if out.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)}: exit {out.returncode}\n{out.stderr}{out.stdout}")
     signals = read_mat(mat)
-    n = len(row[0])
     tau = np.array([signals[f"drive{k}.tau"][0] for k in range(1, n + 1)])
-    names = [f"origin{last}.frame_b.r_0[{i}]" for i in (1, 2, 3)]
-    tip = np.array([signals[v][0] for v in names]) if all(v in signals for v in names) else None
-    return tau, tip
+    names = ([f"{frame}.r_0[{i}]" for i in (1, 2, 3)] +
+             [f"{frame}.R.T[{i},{j}]" for i in (1, 2, 3) for j in (1, 2, 3)])
+    missing = [v for v in names if v not in signals]
+    if missing:
+        raise RuntimeError(f"{mat}: no {', '.join(missing)}")
+    return tau, np.array([signals[v][0] for v in names])
 
 
 def known_failures():
@@ -203,8 +211,9 @@ def main():
                     failed += 1
                     continue
                 checks.append(("lbrm", tau, tau_kdl))
-                if tip_lbrm is not None:
-                    checks.append(("tip", tip_lbrm, tip_kdl[:3]))
+                # KDL gives the rotation tip -> base, R.T is its transpose
+                kdl_T = tip_kdl[3:].reshape(3, 3).T.ravel()
+                checks.append(("tip", tip_lbrm, np.concatenate([tip_kdl[:3], kdl_T])))
             for what, got, want in checks:
                 ok, err = within(got, want, args.tol)
                 worst[what] = max(worst[what], err)
