@@ -284,6 +284,8 @@ void Flattener::build_connections() {
             continue;
         }
         for (std::size_t i = 0; i < sides[0].size() && !failed; ++i) {
+            if (sides[0][i].elem < 0 && sides[1][i].elem < 0)
+                add_overdetermined_edges(sides[0][i].node, sides[1][i].node, eq.span);
             std::vector<Leaf> leaves[2];
             for (int s = 0; s < 2; ++s) {
                 const Item& it = sides[s][i];

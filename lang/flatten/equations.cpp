@@ -225,6 +225,18 @@ void Flattener::add_equal(flat::ExprPtr lhs, flat::ExprPtr rhs, syntax::Span spa
 void Flattener::translate_equation(const ast::Equation& eq, TranslateCtx& ctx,
                                    std::vector<flat::Equation>& out, bool initial) {
     if (size_limit_hit) return;
+    // Connections.isRoot/rooted are known once all equations have given the connection graph:
+    // the outermost equation using them waits until then (overdetermined.cpp)
+    if (!graph_built && !ctx.fn && mentions_connections_query(eq)) {
+        if (&out != &model.equations) {
+            diags.error("S001", eq.span,
+                        "unsupported: Connections.isRoot or Connections.rooted inside a "
+                        "when-equation or an if-equation with a non-parameter condition");
+            return;
+        }
+        deferred.push_back(DeferredEquation{&eq, ctx, initial, out.size()});
+        return;
+    }
     switch (eq.kind) {
     case ast::EquationKind::Equal: {
         if (!eq.lhs || !eq.rhs) return;
@@ -389,6 +401,10 @@ void Flattener::translate_equation(const ast::Equation& eq, TranslateCtx& ctx,
     case ast::EquationKind::Call: {
         if (!eq.lhs || eq.lhs->kind != ast::ExprKind::Call) return;
         const ast::Expr& call = *eq.lhs;
+        if (call.ref.parts.size() == 2 && call.ref.parts[0].name.text == "Connections") {
+            connections_statement(call, ctx);
+            return;
+        }
         std::string name = call.ref.parts.size() == 1 ? call.ref.parts[0].name.text : "";
         auto arg = [&](std::size_t pos, const char* nm) { return call_argument(call, pos, nm); };
         if (name == "assert") {

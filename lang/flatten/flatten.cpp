@@ -511,6 +511,10 @@ std::optional<flat::FlatModel> Flattener::run(std::string_view class_name) {
     if (diags.error_count() != errors_before) return std::nullopt;
     build_connections();
     if (diags.error_count() != errors_before) return std::nullopt;
+    build_connection_graph();
+    if (diags.error_count() != errors_before) return std::nullopt;
+    translate_deferred();
+    if (diags.error_count() != errors_before) return std::nullopt;
     for (const auto& eq : model.equations) mark_states_eq(eq, model.variables);
     // reinit applies to states only (8.3.6)
     for (const auto& eq : model.equations) {

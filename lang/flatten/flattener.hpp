@@ -6,6 +6,7 @@
 //   translate.cpp    AST expressions -> flat expressions (name lookup in instances), functions
 //   equations.cpp    equations and algorithms of every instance (for, if, when, ...)
 //   connections.cpp  connect -> connection sets (chapter 9)
+//   overdetermined.cpp  Connections.* and the virtual connection graph (9.4)
 //   flatten.cpp      the driver, variables, balance, counts
 //   print_flat.cpp   the text form
 #pragma once
@@ -64,6 +65,28 @@ struct PendingConnect {
     const ast::Equation* eq;
     Env env;
     std::vector<std::pair<std::string, expr::Value>> iterators;
+};
+
+/// A Connections.root / potentialRoot / branch statement or a connect edge between two
+/// overdetermined type or record instances (9.4.1).
+struct OverdeterminedEdge {
+    Instance* a = nullptr;
+    Instance* b = nullptr;
+    bool required = false;  ///< Connections.branch (true) or connect (false)
+    syntax::Span span;
+};
+struct OverdeterminedRoot {
+    Instance* node = nullptr;
+    bool definite = false;      ///< Connections.root (true) or potentialRoot (false)
+    std::int64_t priority = 0;  ///< potentialRoot: lower wins
+    syntax::Span span;
+};
+/// An equation that uses Connections.isRoot/rooted, translated once the graph is known.
+struct DeferredEquation {
+    const ast::Equation* eq = nullptr;
+    TranslateCtx ctx;
+    bool initial = false;
+    std::size_t position = 0;  ///< where in model.equations its equations go
 };
 
 class Flattener;
@@ -149,6 +172,20 @@ public:
     // ---- connections.cpp
     void build_connections();
 
+    // ---- overdetermined.cpp
+    bool is_overdetermined(ClassNode* c);
+    /// `Connections.root(x)`, `potentialRoot(x[, p])`, `branch(x, y)` as an equation.
+    void connections_statement(const ast::Expr& call, TranslateCtx& ctx);
+    /// `Connections.isRoot(x)` / `Connections.rooted(x)`: a Boolean constant once the graph is
+    /// built (equations using them are deferred until then).
+    flat::ExprPtr connections_query(const ast::Expr& call, const std::string& op,
+                                    TranslateCtx& ctx);
+    bool mentions_connections_query(const ast::Equation& eq) const;
+    /// The overdetermined instances inside two connected connectors, matched by name.
+    void add_overdetermined_edges(Instance* a, Instance* b, syntax::Span span);
+    void build_connection_graph();
+    void translate_deferred();
+
     // ---- flatten.cpp
     void create_variables(Instance* node);
     void fill_variable(std::int32_t index);
@@ -180,6 +217,13 @@ public:
     std::unordered_map<const ClassNode*, std::vector<Instance*>> inner_cache;
     std::size_t function_depth = 0;
     std::unordered_set<const void*> reported_once;
+    // overdetermined connectors (overdetermined.cpp)
+    std::vector<OverdeterminedEdge> od_edges;
+    std::vector<OverdeterminedRoot> od_roots;
+    std::vector<DeferredEquation> deferred;
+    bool graph_built = false;
+    std::unordered_set<const Instance*> od_selected_roots;
+    std::unordered_map<const Instance*, const Instance*> od_parent;  ///< spanning-tree parent
 };
 
 }  // namespace lbrm::flatten

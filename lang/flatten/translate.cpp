@@ -641,8 +641,24 @@ flat::ExprPtr Flattener::translate_call(const ast::Expr& e, TranslateCtx& ctx) {
     const ast::ComponentRef& fref = e.ref;
     if (fref.parts.empty()) return nullptr;
     const std::string& n0 = fref.parts[0].name.text;
-    if (n0 == "Connections" && fref.parts.size() > 1) {
-        diags.error("S001", e.span, "unsupported: overdetermined connectors (`Connections.*`)");
+    if (n0 == "Connections" && fref.parts.size() == 2) {
+        // the operators of overdetermined connectors (9.4.1); the statements are equations,
+        // taken before translation (equations.cpp), so here they are misplaced
+        const std::string& op = fref.parts[1].name.text;
+        if (op == "isRoot" || op == "rooted") return connections_query(e, op, ctx);
+        if (op == "root" || op == "potentialRoot" || op == "branch") {
+            diags.error("F020", e.span,
+                        fmt::format("`Connections.{}` is only allowed as an equation, not in an "
+                                    "algorithm or an expression",
+                                    op));
+            return nullptr;
+        }
+        if (op == "uniqueRoot" || op == "uniqueRootIndices") {
+            diags.error("S001", e.span, fmt::format("unsupported: `Connections.{}`", op));
+            return nullptr;
+        }
+        diags.error("S003", fref.parts[1].name.span,
+                    fmt::format("unknown function `Connections.{}`", op));
         return nullptr;
     }
     ClassNode* fcls = nullptr;
@@ -679,6 +695,7 @@ flat::ExprPtr Flattener::translate_call(const ast::Expr& e, TranslateCtx& ctx) {
         return true;
     };
     if (builtin_name) {
+        if (n0 == "rooted") return connections_query(e, "rooted", ctx);  // deprecated name
         auto b = expr::builtin_by_name(n0);
         if (n0 == "inStream" || n0 == "actualStream") {
             diags.error("S001", e.span, fmt::format("unsupported: stream connectors (`{}`)", n0));

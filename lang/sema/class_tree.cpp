@@ -654,14 +654,8 @@ void ClassTree::elaborate_long(ClassNode* c) {
                                          c->name, el.name.text));
                 // kept as a member so that uses of it add no "unknown" follow-on errors
             }
-            if (el.kind == ast::ElementKind::Class && el.name.text == "equalityConstraint" &&
-                (c->restriction == ast::Restriction::Type ||
-                 c->restriction == ast::Restriction::Record)) {
-                diags_.error("S001", el.name.span,
-                             "unsupported: overdetermined connectors (`equalityConstraint`)");
-                c->has_unsupported = true;
-                break;
-            }
+            // a type or record with a function equalityConstraint is overdetermined (9.4); the
+            // flattener recognizes it by that member (flatten/overdetermined.cpp)
             if (el.kind == ast::ElementKind::Class &&
                 (el.name.text == "Real" || el.name.text == "Integer" ||
                  el.name.text == "Boolean" || el.name.text == "String" ||
