@@ -25,15 +25,6 @@ Mat3 rpy_matrix(const std::array<double, 3>& rpy) {
 
 Vec3 vec(const std::array<double, 3>& a) { return Vec3(a[0], a[1], a[2]); }
 
-/// The 6x6 matrix of B_X_A, for moving inertias: X^T I X.
-Mat6 plucker(const Transform& X) {
-    Mat6 m = Mat6::Zero();
-    m.topLeftCorner<3, 3>() = X.E;
-    m.bottomRightCorner<3, 3>() = X.E;
-    m.bottomLeftCorner<3, 3>() = -X.E * skew(X.p);
-    return m;
-}
-
 /// Spatial inertia about a frame's origin of mass m with centre c and inertia Ic about c.
 Mat6 spatial_inertia(double m, const Vec3& c, const Mat3& Ic) {
     Mat6 I;
@@ -52,6 +43,22 @@ Mat6 link_inertia(const robot::Segment& s) {
     Ic << v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5];
     const Mat3 R = rpy_matrix(s.com_rpy);
     return spatial_inertia(s.mass, vec(s.com_xyz), R * Ic * R.transpose());
+}
+
+/// X^T I X for a spatial inertia I in B coordinates, giving A coordinates, in 3x3 blocks: with
+/// X = diag(E, E) [1 0; -[p]x 1], first rotate (J = E^T I E blockwise), then shift by p.
+inline Mat6 transform_inertia(const Transform& X, const Mat6& I) {
+    const Mat3 Ja = X.E.transpose() * I.topLeftCorner<3, 3>() * X.E;
+    const Mat3 Jb = X.E.transpose() * I.topRightCorner<3, 3>() * X.E;
+    const Mat3 Jc = X.E.transpose() * I.bottomRightCorner<3, 3>() * X.E;
+    const Mat3 P = skew(X.p);
+    const Mat3 B = Jb + P * Jc;
+    Mat6 out;
+    out.topLeftCorner<3, 3>() = Ja + P * Jb.transpose() - B * P;
+    out.topRightCorner<3, 3>() = B;
+    out.bottomLeftCorner<3, 3>() = B.transpose();
+    out.bottomRightCorner<3, 3>() = Jc;
+    return out;
 }
 
 // X m for a motion vector m = [w; v] in A coordinates.
@@ -132,9 +139,7 @@ Model make_model(const robot::Chain& chain) {
             R.setIdentity();
             p.setZero();
         } else if (!model.bodies.empty()) {  // a fixed link rides on the last body
-            Transform X{R.transpose(), p};
-            const Mat6 Xm = plucker(X);
-            model.bodies.back().inertia += Xm.transpose() * link_inertia(s) * Xm;
+            model.bodies.back().inertia += transform_inertia({R.transpose(), p}, link_inertia(s));
         }
     }
     return model;
@@ -187,8 +192,7 @@ void aba(const Model& model, Data& d, const double* q, const double* qd, const d
         if (i == 0) break;
         const Mat6 Ia = d.IA[i] - d.U[i] * d.U[i].transpose() / d.D[i];
         const Vec6 pa = d.pA[i] + Ia * d.c[i] + d.U[i] * (d.u[i] / d.D[i]);
-        const Mat6 X = plucker(d.X[i]);
-        d.IA[i - 1].noalias() += X.transpose() * Ia * X;
+        d.IA[i - 1] += transform_inertia(d.X[i], Ia);
         d.pA[i - 1] += apply_transpose(d.X[i], pa);
     }
     Vec6 a_parent;
