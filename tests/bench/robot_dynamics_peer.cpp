@@ -92,8 +92,9 @@ int check(const std::vector<std::string>& paths) {
         const Model model = lbrm::peer::make_model(chain);
         lbrm::peer::Data data(model);
         const int n = model.dof();
-        double worst_roundtrip = 0, worst_kdl_id = 0, worst_kdl_fd = 0;
+        double worst_roundtrip = 0;
 #ifdef LBRM_HAVE_KDL
+        double worst_kdl_id = 0, worst_kdl_fd = 0;
         Kdl kdl(chain, model);
 #endif
         for (const State& s : random_states(n, 20, 20260613)) {
