@@ -86,6 +86,14 @@ def _synthetic_inertial(seed, link_name):
                         mass * (a * a + c * c) / 12, 0.0, mass * (a * a + b * b) / 12]}
 
 
+def _link_of(joint, tag, path):
+    """The link named by a joint's <parent> or <child>."""
+    element = joint.find(tag)
+    if element is None or element.get("link") is None:
+        raise ChainError(f"{path}: joint `{joint.get('name')}` without <{tag} link=...>")
+    return element.get("link")
+
+
 def read_chain(path, base=None, tip=None, fill_inertia=None):
     """The chain base -> tip of the URDF at path: {name, base, tip, segments}."""
     try:
@@ -95,7 +103,7 @@ def read_chain(path, base=None, tip=None, fill_inertia=None):
     links = {link.get("name"): link for link in robot.findall("link")}
     parent_joint = {}  # child link -> joint element
     for joint in robot.findall("joint"):
-        child = joint.find("child").get("link")
+        child = _link_of(joint, "child", path)
         if child in parent_joint:
             raise ChainError(f"{path}: link `{child}` has two parent joints (not a tree)")
         parent_joint[child] = joint
@@ -105,7 +113,7 @@ def read_chain(path, base=None, tip=None, fill_inertia=None):
             raise ChainError(f"{path}: {len(roots)} root links; name one with --base")
         base = roots[0]
     if tip is None:
-        parents = {j.find("parent").get("link") for j in parent_joint.values()}
+        parents = {_link_of(j, "parent", path) for j in parent_joint.values()}
         leaves = sorted(name for name in links if name not in parents)
         if len(leaves) != 1:
             raise ChainError(f"{path}: several leaf links ({', '.join(leaves)}); name one with --tip")
@@ -119,13 +127,13 @@ def read_chain(path, base=None, tip=None, fill_inertia=None):
         if link not in parent_joint:
             raise ChainError(f"{path}: `{tip}` is not below `{base}`")
         joints.append(parent_joint[link])
-        link = parent_joint[link].find("parent").get("link")
+        link = _link_of(parent_joint[link], "parent", path)
     segments = []
     for joint in reversed(joints):
         name, kind = joint.get("name"), joint.get("type")
         if kind not in MOVABLE + ("fixed",):
             raise ChainError(f"{path}: joint `{name}`: unsupported type `{kind}`")
-        child = joint.find("child").get("link")
+        child = _link_of(joint, "child", path)
         xyz, rpy = _origin(joint, f"joint `{name}`")
         axis = joint.find("axis")
         segment = {"joint": name, "type": kind, "child": child, "xyz": xyz, "rpy": rpy,
@@ -274,6 +282,8 @@ def main():
                     f.write(make())
     except ChainError as e:
         sys.exit(f"urdf_chain.py: error: {e}")
+    except ValueError as e:  # a number that is not one
+        sys.exit(f"urdf_chain.py: error: {args.urdf}: {e}")
 
 
 if __name__ == "__main__":
