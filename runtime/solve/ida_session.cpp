@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 namespace lbrm::solve {
@@ -100,6 +101,12 @@ bool IdaSession::configure(std::string& message) {
         IDASetNoInactiveRootWarn(mem_);
     }
     IDASetMaxNumSteps(mem_, 100000);
+    // Algebraic components (tearing variables of nonlinear loops) are left out of the local
+    // error test: they follow from the states, and those that depend on state derivatives
+    // (the cut forces of a multibody loop are linear in the accelerations) have errors one
+    // order lower than y, which held IDA at order 1 (a 3-link arm at 1e-8: 200,000 steps per
+    // second instead of 2,300).
+    IDASetSuppressAlg(mem_, SUNTRUE);
     return true;
 }
 

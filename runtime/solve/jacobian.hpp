@@ -39,7 +39,10 @@ public:
     const std::vector<double>& values() const { return values_; }
 
 private:
+    void compare_with_differences(double t, double* y, double* yp, double cj);
+
     LoadedModel& m_;
+    bool check_ = false;
     std::vector<double> values_, f0_, f1_;
     std::vector<std::int32_t> numeric_columns_;
     /// per numeric column (parallel to numeric_columns_): its numeric entries
