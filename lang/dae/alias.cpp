@@ -141,6 +141,7 @@ private:
     void relate_eliminated(std::int32_t node, std::vector<std::int32_t>& replaced);
     /// The node of replacement_[s], built on first use (only where the symbol still occurs).
     NodeId replacement_node(std::int32_t s);
+    void resolve_chains(const std::vector<std::int32_t>& replaced);
     void merge_attributes(const std::vector<Alias>& aliases);
     /// The symbols of `root`, also those under pre() (which substitution replaces too), each
     /// once; visited marks are stamps, so a call costs the size of `root` only.
@@ -322,6 +323,26 @@ void AliasEliminator::relate_eliminated(std::int32_t node, std::vector<std::int3
     }
 }
 
+// Two losers of one round can chain: `zb = der(wb)` makes der(wb) zb's replacement while
+// `wb = wa` replaces der(wb) by der(wa) in the same round. Substitution is one level deep, so
+// each replacement is composed here until it names a symbol that stays (at most two steps,
+// see the header; the guard only protects against a cycle that the merge rules exclude).
+void AliasEliminator::resolve_chains(const std::vector<std::int32_t>& replaced) {
+    for (std::int32_t s : replaced) {
+        Replacement& r = replacement_[static_cast<std::size_t>(s)];
+        for (int step = 0; step < 8 && r.rep >= 0; ++step) {
+            if (static_cast<std::size_t>(r.rep) >= replacement_.size()) break;
+            const Replacement& next = replacement_[static_cast<std::size_t>(r.rep)];
+            if (!next.set || r.rep == s) break;
+            // s = sign * rep + offset, rep = next.sign * next.rep + next.offset
+            r.offset = r.sign * next.offset + r.offset;
+            r.sign = next.rep < 0 ? 1.0 : r.sign * next.sign;
+            r.rep = next.rep;
+            r.node = kNoNode;
+        }
+    }
+}
+
 NodeId AliasEliminator::replacement_node(std::int32_t s) {
     if (static_cast<std::size_t>(s) >= replacement_.size()) return kNoNode;
     Replacement& r = replacement_[static_cast<std::size_t>(s)];
@@ -404,6 +425,7 @@ AliasResult AliasEliminator::run() {
         queue.clear();
         replaced.clear();
         for (std::int32_t l : losers) relate_eliminated(l, replaced);
+        resolve_chains(replaced);
         auto replace = [&](std::int32_t s) { return replacement_node(s); };
         for (std::int32_t s : replaced) {
             // the incidence list may grow below (for the representative): index, not iterate
