@@ -107,6 +107,12 @@ void collect_leaves(Instance* node, const std::string& prefix, std::vector<Leaf>
 
 void Flattener::build_connections() {
     const std::size_t nvars = model.variables.size();
+    const std::size_t errors_before = diags.error_count();
+    struct EdgeUnion {
+        std::size_t a, b;
+        std::size_t edge;  ///< into od_edges
+    };
+    std::vector<EdgeUnion> edge_unions;
     Dsu dsu(2 * nvars);
     std::vector<char> touched(2 * nvars, 0);
     std::vector<char> is_connector_var(nvars, 0);
@@ -284,8 +290,19 @@ void Flattener::build_connections() {
             continue;
         }
         for (std::size_t i = 0; i < sides[0].size() && !failed; ++i) {
+            // overdetermined instances inside the pair: their potentials are united only once
+            // the graph says the edge stays in the spanning tree (overdetermined.cpp)
+            std::size_t first_edge = od_edges.size();
             if (sides[0][i].elem < 0 && sides[1][i].elem < 0)
                 add_overdetermined_edges(sides[0][i].node, sides[1][i].node, eq.span);
+            auto edge_of_var = [&](std::int32_t var) -> std::int64_t {
+                if (first_edge == od_edges.size()) return -1;
+                for (const Instance* n = var_node[static_cast<std::size_t>(var)]; n;
+                     n = n->parent)
+                    for (std::size_t k = first_edge; k < od_edges.size(); ++k)
+                        if (od_edges[k].a == n) return static_cast<std::int64_t>(k);
+                return -1;
+            };
             std::vector<Leaf> leaves[2];
             for (int s = 0; s < 2; ++s) {
                 const Item& it = sides[s][i];
@@ -347,10 +364,19 @@ void Flattener::build_connections() {
                 touched[na] = touched[nb] = 1;
                 is_connector_var[static_cast<std::size_t>(l.var)] = 1;
                 is_connector_var[static_cast<std::size_t>(it->second)] = 1;
-                dsu.unite(na, nb);
+                if (std::int64_t k = edge_of_var(l.var); k >= 0)
+                    edge_unions.push_back({na, nb, static_cast<std::size_t>(k)});
+                else
+                    dsu.unite(na, nb);
             }
         }
     }
+
+    // the spanning tree of the overdetermined connectors decides which of their unions stay
+    build_connection_graph();
+    if (diags.error_count() != errors_before) return;
+    for (const EdgeUnion& u : edge_unions)
+        if (!od_edges[u.edge].broken) dsu.unite(u.a, u.b);
 
     // gather sets in order of their first member
     std::vector<std::vector<std::size_t>> sets;
@@ -431,6 +457,7 @@ void Flattener::build_connections() {
         eq.origin = "unconnected flow";
         model.equations.push_back(std::move(eq));
     }
+    add_equality_constraints();
 }
 
 }  // namespace lbrm::flatten

@@ -511,8 +511,6 @@ std::optional<flat::FlatModel> Flattener::run(std::string_view class_name) {
     if (diags.error_count() != errors_before) return std::nullopt;
     build_connections();
     if (diags.error_count() != errors_before) return std::nullopt;
-    build_connection_graph();
-    if (diags.error_count() != errors_before) return std::nullopt;
     translate_deferred();
     if (diags.error_count() != errors_before) return std::nullopt;
     for (const auto& eq : model.equations) mark_states_eq(eq, model.variables);

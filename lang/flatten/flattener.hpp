@@ -73,6 +73,7 @@ struct OverdeterminedEdge {
     Instance* a = nullptr;
     Instance* b = nullptr;
     bool required = false;  ///< Connections.branch (true) or connect (false)
+    bool broken = false;    ///< a connect left out of the spanning tree (equalityConstraint)
     syntax::Span span;
 };
 struct OverdeterminedRoot {
@@ -183,7 +184,10 @@ public:
     bool mentions_connections_query(const ast::Equation& eq) const;
     /// The overdetermined instances inside two connected connectors, matched by name.
     void add_overdetermined_edges(Instance* a, Instance* b, syntax::Span span);
+    /// Called by build_connections once all connect edges are known; marks the broken edges.
     void build_connection_graph();
+    /// `zeros(n) = equalityConstraint(a, b)` for each broken edge.
+    void add_equality_constraints();
     void translate_deferred();
 
     // ---- flatten.cpp

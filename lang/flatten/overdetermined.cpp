@@ -9,10 +9,12 @@
 // of each branch is closer to the root, which `Connections.rooted` reports, and which nodes are
 // roots (`Connections.isRoot`); equations that ask are translated only after the graph is built.
 //
-// lbrm supports tree-shaped graphs only. In a tree no optional edge is removed, so the ordinary
-// potential equations of the connection sets (connections.cpp) are the right ones and the balance
-// is unchanged. A closed loop (a kinematic loop) would need one optional edge dropped and its
-// equalities replaced by equalityConstraint's residue: reported as unsupported.
+// In a tree no optional edge is removed, so the ordinary potential equations of the connection
+// sets (connections.cpp) are the right ones and the balance is unchanged. A closed loop needs one
+// connect dropped from the tree, its equalities of the overdetermined instance replaced by
+// `zeros(n) = equalityConstraint(a, b)`. lbrm does that for overdetermined types (Real arrays,
+// which functions take); for records, which lbrm functions cannot take as arguments, a loop (a
+// kinematic loop of MultiBody frames) is reported as unsupported.
 //
 // The spanning tree is found Kruskal-style with union-find: required edges first (a loop of them
 // is an error), then connect edges in statement order; a connect edge whose ends are already
@@ -232,7 +234,7 @@ void Flattener::connections_statement(const ast::Expr& call, TranslateCtx& ctx) 
                                     (*b)->cls->name));
             return;
         }
-        od_edges.push_back(OverdeterminedEdge{*a, *b, true, call.span});
+        od_edges.push_back(OverdeterminedEdge{*a, *b, true, false, call.span});
         return;
     }
     std::int64_t priority = 0;
@@ -267,7 +269,7 @@ void Flattener::add_overdetermined_edges(Instance* a, Instance* b, syntax::Span 
     if (b->is_outer && b->outer_target) b = b->outer_target;
     if (!a->enabled || !b->enabled) return;
     if (a->kind != InstKind::Array && is_overdetermined(a->cls)) {
-        od_edges.push_back(OverdeterminedEdge{a, b, false, span});
+        od_edges.push_back(OverdeterminedEdge{a, b, false, false, span});
         return;
     }
     if (a->kind == InstKind::Scalar) return;
@@ -302,10 +304,10 @@ void Flattener::build_connection_graph() {
     for (const auto& r : od_roots) node_id(r.node, r.span);
     // required edges first so that the statement order of connects cannot make a branch the
     // loop-closing edge
-    std::vector<const OverdeterminedEdge*> edges;
-    for (const auto& e : od_edges)
+    std::vector<OverdeterminedEdge*> edges;
+    for (auto& e : od_edges)
         if (e.required) edges.push_back(&e);
-    for (const auto& e : od_edges)
+    for (auto& e : od_edges)
         if (!e.required) edges.push_back(&e);
     for (const auto* e : edges) {
         node_id(e->a, e->span);
@@ -317,7 +319,7 @@ void Flattener::build_connection_graph() {
     std::vector<std::vector<std::pair<std::size_t, const OverdeterminedEdge*>>> adj(nodes.size());
     bool failed = false;
     std::unordered_set<std::size_t> loop_reported;  // one loop report per connected part
-    for (const auto* e : edges) {
+    for (auto* e : edges) {
         std::size_t a = id[e->a], b = id[e->b];
         if (!tree_dsu.unite(a, b)) {
             if (e->required) {
@@ -325,6 +327,11 @@ void Flattener::build_connection_graph() {
                             fmt::format("`Connections.branch({}, {})` closes a loop of "
                                         "Connections.branch edges; branches must form a tree",
                                         e->a->path(), e->b->path()));
+            } else if (e->a->kind == InstKind::Scalar) {
+                // an overdetermined type (an array or scalar of Real): the connect leaves the
+                // tree and its equalities become `zeros(n) = equalityConstraint(a, b)`
+                e->broken = true;
+                continue;
             } else if (loop_reported.insert(tree_dsu.find(a)).second) {
                 diags.error("S001", e->span,
                             "unsupported: a closed loop of overdetermined connectors (kinematic "
@@ -448,6 +455,41 @@ flat::ExprPtr Flattener::connections_query(const ast::Expr& call, const std::str
     }
     auto it = od_parent.find(y);
     return expr::boolean(it != od_parent.end() && it->second == x, call.span);
+}
+
+void Flattener::add_equality_constraints() {
+    for (const auto& e : od_edges) {
+        if (!e.broken) continue;
+        const ElementEntry* entry = e.a->cls->find_local("equalityConstraint");
+        ClassNode* fn = entry ? tree.class_of(*entry, e.a->cls) : nullptr;
+        if (!fn || fn->restriction != ast::Restriction::Function) {
+            diags.error("F020", e.span,
+                        fmt::format("`{}.equalityConstraint` is not a function", e.a->cls->name));
+            continue;
+        }
+        std::int32_t idx = function_index(fn, e.span);
+        if (idx < 0) continue;
+        TranslateCtx ctx;
+        ctx.env = Env{e.a->cls, e.a};
+        auto xa = instance_expr(e.a, ctx, e.span);
+        auto xb = instance_expr(e.b, ctx, e.span);
+        if (!xa || !xb) continue;
+        auto call = expr::call_user(idx, {xa, xb}, e.span);
+        auto t = expr::type_of(*call, type_ctx, diags);
+        if (!t) continue;
+        if (t->scalar != flat::ScalarType::Real || t->dims.size() != 1) {
+            diags.error("F020", e.span,
+                        fmt::format("the residue of `{}` must be a Real vector, not `{}`",
+                                    fn->name, expr::to_string(*t, &model.enums)));
+            continue;
+        }
+        if (t->dims[0] == 0) continue;  // the connect then adds no equation at all
+        auto zero = expr::constant(expr::Value::filled(expr::Value::real(0.0), t->dims), e.span);
+        std::size_t first = model.equations.size();
+        add_equal(zero, call, e.span, ctx, model.equations, false);
+        for (std::size_t i = first; i < model.equations.size(); ++i)
+            model.equations[i].origin = "connect";
+    }
 }
 
 void Flattener::translate_deferred() {
