@@ -257,6 +257,13 @@ void Flattener::translate_equation(const ast::Equation& eq, TranslateCtx& ctx,
                         "expression");
             return;
         }
+        if (graph_built) {
+            // the connection sets are already built (overdetermined.cpp defers such equations)
+            diags.error("S001", eq.span,
+                        "unsupported: connect in an equation that depends on Connections.isRoot "
+                        "or Connections.rooted");
+            return;
+        }
         PendingConnect pc;
         pc.eq = &eq;
         pc.env = ctx.env;

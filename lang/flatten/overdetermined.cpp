@@ -396,10 +396,10 @@ void Flattener::build_connection_graph() {
         }
     }
     if (failed) return;
+    std::vector<char> seen(nodes.size(), 0);  // the parts are disjoint: one pass over all
     for (std::size_t r : roots) {
         od_selected_roots.insert(nodes[r]);
         std::deque<std::size_t> queue{r};
-        std::vector<char> seen(nodes.size(), 0);
         seen[r] = 1;
         while (!queue.empty()) {
             std::size_t n = queue.front();
