@@ -6,12 +6,15 @@
 // (solvability Constant or Parameter: the coefficient cannot vanish at run time) as the allowed
 // assignments. The torn loop is Linear when its residuals are affine in the tearing variables
 // (the total derivatives through the loop's assignments are free of the loop's unknowns): the
-// matrix is those derivatives. Otherwise it is a Residual block, whose tearing variables the
-// integrator (or Newton at initialization) iterates on.
+// matrix is those derivatives, or, when they are too large to write out, the matrix is assembled
+// at run time from evaluations of the loop (linearity then checked structurally). Otherwise it
+// is a Residual block, whose tearing variables the integrator (or Newton at initialization)
+// iterates on.
 //
 // Variables the integrator gives (state derivatives, `CausalSystem::given`) are never assigned:
-// they are kept out of the solvable incidences, so tearing must make them tearing variables, and a
-// block that holds one is a Residual block (each of its residuals is a row of F).
+// they are kept out of the solvable incidences, so tearing must make them tearing variables. A
+// Residual block that holds one gives a row of F per residual; a Linear block solves them with
+// its other unknowns and gives the row y' - z per state derivative (the ODE form).
 #include "lang/dae/reduce_internal.hpp"
 #include "lang/graph/blt.hpp"
 #include "lang/graph/dulmage_mendelsohn.hpp"
@@ -24,6 +27,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <functional>
 #include <unordered_map>
 
 namespace lbrm::dae::detail {
@@ -242,11 +246,7 @@ private:
             block.inner.push_back({symbol(c), *value, cs_.equation_of[static_cast<std::size_t>(r)]});
         }
         if (!ok) return std::nullopt;
-        bool has_given = false;
-        for (std::int32_t c : t.tearing_columns) {
-            block.tearing.push_back(symbol(c));
-            has_given = has_given || given(c);
-        }
+        for (std::int32_t c : t.tearing_columns) block.tearing.push_back(symbol(c));
         for (std::int32_t r : t.residual_rows) {
             block.residuals.push_back(residual(r));
             block.residual_equations.push_back(cs_.equation_of[static_cast<std::size_t>(r)]);
@@ -299,8 +299,15 @@ private:
                  chain_rule(sys_.dag, rules_, block.residuals[i], lookup, failed, oversized))
                 matrix[i * n + static_cast<std::size_t>(j)] = entry;
         if (!oversized.empty() && !failed) {
-            // The matrix would be too large to write out (a long chain inside the loop): the
-            // integrator iterates on the loop instead; linear is not known, so nonlinear.
+            // The matrix would be too large to write out (a long chain inside the loop, like the
+            // Newton-Euler equations of a multibody system). If the loop is affine in its
+            // unknowns, the run time assembles the matrix column by column from n + 1
+            // evaluations of the loop; otherwise the integrator iterates on it.
+            if (n <= kMaxAssembledLinear && affine_loop(block)) {
+                block.kind = BlockKind::Linear;
+                block.matrix.clear();
+                return block;
+            }
             block.kind = BlockKind::Residual;
             block.nonlinear = true;
             return block;
@@ -309,9 +316,12 @@ private:
         for (std::size_t k = 0; k < matrix.size() && linear; ++k)
             if (!sys_.dag.is_constant(matrix[k]) && depends_on_marked(matrix[k]))
                 linear = false;
-        if (has_given || !linear) {
+        // A linear loop holding state derivatives is solved like any other (the ODE form: each
+        // state derivative among its tearing variables adds the row y' - z to F), so that the
+        // integrator sees neither its unknowns nor its algebraic variables.
+        if (!linear) {
             block.kind = BlockKind::Residual;
-            block.nonlinear = !linear;
+            block.nonlinear = true;
             return block;
         }
         // A matrix of constants can be checked now: a singular one is an error of the model
@@ -340,6 +350,93 @@ private:
         block.matrix = std::move(matrix);
         return block;
     }
+
+    // Whether the loop's residuals are affine in its tearing variables through the inner
+    // assignments, decided structurally where the symbolic matrix is too large to build: sums of
+    // affine terms, products with at most one factor that depends on the loop, powers and
+    // functions of loop-free arguments, if-expressions with loop-free conditions. Conservative:
+    // `x * x / x` is not recognized.
+    bool affine_loop(const Block& block) {
+        const symbolic::Dag& dag = sys_.dag;
+        std::unordered_map<NodeId, std::uint8_t> memo;  // bit 0: depends on the loop, bit 1: affine
+        std::unordered_map<std::int32_t, bool> symbol_affine;
+        for (std::int32_t z : block.tearing) symbol_affine[z] = true;
+        const std::function<std::uint8_t(NodeId)> visit = [&](NodeId id) -> std::uint8_t {
+            if (auto it = memo.find(id); it != memo.end()) return it->second;
+            const symbolic::Node& nd = dag.node(id);
+            constexpr std::uint8_t kDep = 1, kAffine = 2, kFree = kAffine;
+            std::uint8_t out = kFree;
+            auto kids = dag.children(id);
+            auto all = [&](bool need_affine) {
+                std::uint8_t r = kFree;
+                for (NodeId c : kids) {
+                    const std::uint8_t k = visit(c);
+                    if (k & kDep) r |= kDep;
+                    if (need_affine && !(k & kAffine)) r &= static_cast<std::uint8_t>(~kAffine);
+                }
+                return r;
+            };
+            switch (nd.kind) {
+            case symbolic::Kind::Const:
+            case symbolic::Kind::Time: out = kFree; break;
+            case symbolic::Kind::Symbol:
+                if (!marked(nd.symbol)) {
+                    out = kFree;
+                } else {
+                    auto it = symbol_affine.find(nd.symbol);
+                    out = static_cast<std::uint8_t>(kDep | (it != symbol_affine.end() && it->second ? kAffine : 0));
+                }
+                break;
+            case symbolic::Kind::Add: out = all(true); break;
+            case symbolic::Kind::Mul: {
+                int dependent = 0;
+                bool affine = true;
+                for (NodeId c : kids) {
+                    const std::uint8_t k = visit(c);
+                    if (k & kDep) ++dependent;
+                    affine = affine && (k & kAffine);
+                }
+                out = static_cast<std::uint8_t>((dependent ? kDep : 0) | (affine && dependent <= 1 ? kAffine : 0));
+                break;
+            }
+            case symbolic::Kind::Pow: {
+                const std::uint8_t base = visit(kids[0]), exponent = visit(kids[1]);
+                const auto e = dag.constant_value(kids[1]);
+                if (!(base & kDep) && !(exponent & kDep)) out = kFree;
+                else if (e && *e == 1.0) out = base;
+                else out = kDep;
+                break;
+            }
+            case symbolic::Kind::Fn: {
+                const auto f = static_cast<symbolic::Fn>(nd.op);
+                if (f == symbolic::Fn::NoEvent) out = visit(kids[0]);
+                else if (f == symbolic::Fn::Smooth) out = visit(kids[1]);
+                else out = (all(false) & kDep) ? kDep : kFree;
+                break;
+            }
+            case symbolic::Kind::If: {
+                const std::uint8_t c = visit(kids[0]);
+                if (c & kDep) { out = kDep; break; }
+                const std::uint8_t a = visit(kids[1]), b = visit(kids[2]);
+                out = static_cast<std::uint8_t>(((a | b) & kDep) | (a & b & kAffine));
+                break;
+            }
+            default: out = (all(false) & kDep) ? kDep : kFree; break;
+            }
+            memo.emplace(id, out);
+            return out;
+        };
+        for (const Assignment& a : block.inner) {
+            const std::uint8_t k = visit(a.value);
+            symbol_affine[a.symbol] = (k & 2) != 0 && !rules_.is_discrete(a.symbol);
+        }
+        for (NodeId r : block.residuals)
+            if (!(visit(r) & 2)) return false;
+        return true;
+    }
+    /// Loops with more tearing variables than this are not assembled at run time: each column
+    /// costs one evaluation of the whole loop.
+    static constexpr std::size_t kMaxAssembledLinear = 64;
 
     EquationSystem& sys_;
     ReductionRules& rules_;

@@ -50,7 +50,9 @@ struct Block {
     std::vector<Assignment> inner;       ///< causal part, in evaluation order
     std::vector<NodeId> residuals;       ///< one per tearing variable
     std::vector<std::int32_t> residual_equations;  ///< into Dae::equations, parallel
-    std::vector<NodeId> matrix;          ///< Linear: row-major |tearing| x |tearing|
+    /// Linear: row-major |tearing| x |tearing|; empty when too large to write out, then the run
+    /// time assembles it from evaluations of the residuals at unit vectors (the loop is affine).
+    std::vector<NodeId> matrix;
     bool nonlinear = false;              ///< Residual: some residual is nonlinear in `tearing`
 };
 
@@ -114,5 +116,16 @@ struct Dae {
     std::vector<NodeId> zero_crossings;  ///< relations outside noEvent that generate events
     std::vector<PassReport> passes;
 };
+
+/// Rows of F a block contributes, in block order: one per residual of a Residual block; one per
+/// state derivative among the tearing variables of a Linear block (`y' - z`, the ODE form).
+inline std::int32_t block_rows(const Dae& dae, const Block& b) {
+    if (b.kind == BlockKind::Residual) return static_cast<std::int32_t>(b.residuals.size());
+    if (b.kind != BlockKind::Linear) return 0;
+    std::int32_t rows = 0;
+    for (std::int32_t s : b.tearing)
+        if (dae.roles[static_cast<std::size_t>(s)] == Role::StateDerivative) ++rows;
+    return rows;
+}
 
 }  // namespace lbrm::dae

@@ -46,6 +46,17 @@ public:
 
     void seed(std::int32_t s, std::int32_t index) {
         d_[static_cast<std::size_t>(s)] = {{index, dae_.system.dag.one()}};
+        if (static_cast<std::size_t>(s) >= column_of_.size()) column_of_.resize(static_cast<std::size_t>(s) + 1, -1);
+        column_of_[static_cast<std::size_t>(s)] = index;
+    }
+
+    /// The seed of a state derivative (n_y + its column; seed() recorded it before the blocks ran).
+    std::int32_t derivative_column(std::int32_t s) const {
+        return static_cast<std::size_t>(s) < column_of_.size() ? column_of_[static_cast<std::size_t>(s)] : -1;
+    }
+    /// The derivative of a symbol a block computed, and its non-symbolic seeds.
+    std::pair<SparseDerivative, SeedSet> solved(std::int32_t s) const {
+        return {d_[static_cast<std::size_t>(s)], numeric_[static_cast<std::size_t>(s)]};
     }
 
     // The derivative of a value, and the seeds it depends on non-symbolically.
@@ -114,7 +125,7 @@ private:
     bool constant_linear_block(const Block& b) {
         symbolic::Dag& dag = dae_.system.dag;
         const std::size_t n = b.tearing.size();
-        if (n == 0 || n > kMaxConstantInverse) return false;
+        if (n == 0 || n > kMaxConstantInverse || b.matrix.empty()) return false;
         Eigen::MatrixXd a(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
         for (std::size_t i = 0; i < n; ++i)
             for (std::size_t j = 0; j < n; ++j) {
@@ -168,7 +179,26 @@ private:
     std::vector<SeedSet> numeric_;
     std::vector<std::int32_t> symbols_;
     std::vector<std::int32_t> oversized_;
+    std::vector<std::int32_t> column_of_;  ///< by symbol: the column seeded for it
 };
+
+// Entries of one row by column, y and y' parts of a column in one entry.
+void merge_columns(std::vector<Dae::JacobianEntry>& entries) {
+    std::stable_sort(entries.begin(), entries.end(),
+                     [](const auto& x, const auto& y) { return x.column < y.column; });
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+        if (kept > 0 && entries[kept - 1].column == entries[i].column) {
+            auto& e = entries[kept - 1];
+            if (entries[i].d_y != symbolic::kNoNode) e.d_y = entries[i].d_y;
+            if (entries[i].d_yp != symbolic::kNoNode) e.d_yp = entries[i].d_yp;
+            e.numeric = e.numeric || entries[i].numeric;
+        } else {
+            entries[kept++] = entries[i];
+        }
+    }
+    entries.resize(kept);
+}
 
 }  // namespace
 
@@ -190,7 +220,28 @@ void build_jacobian(Dae& dae, ReductionRules& rules) {
         case BlockKind::Explicit:
             for (const Assignment& a : b.inner) fw.assign(a.symbol, a.value);
             break;
-        case BlockKind::Linear: fw.linear_block(b); break;
+        case BlockKind::Linear:
+            fw.linear_block(b);
+            // the ODE-form rows y'_s - z_s of its state derivatives (dae.hpp block_rows)
+            for (std::int32_t s : b.tearing) {
+                if (dae.roles[static_cast<std::size_t>(s)] != Role::StateDerivative) continue;
+                const std::int32_t column = fw.derivative_column(s);
+                auto [d, numeric] = fw.solved(s);
+                std::vector<Dae::JacobianEntry> entries;
+                for (const auto& [seed, node] : d) {
+                    const NodeId minus = dae.system.dag.neg(node);
+                    if (seed < n_y) entries.push_back({row, seed, minus, symbolic::kNoNode, false});
+                    else entries.push_back({row, seed - n_y, symbolic::kNoNode, minus, false});
+                }
+                for (std::int32_t seed : numeric)
+                    entries.push_back({row, seed < n_y ? seed : seed - n_y, symbolic::kNoNode,
+                                       symbolic::kNoNode, true});
+                entries.push_back({row, column - n_y, symbolic::kNoNode, dae.system.dag.one(), false});
+                merge_columns(entries);
+                dae.jacobian.insert(dae.jacobian.end(), entries.begin(), entries.end());
+                ++row;
+            }
+            break;
         case BlockKind::Residual: {
             for (const Assignment& a : b.inner) fw.assign(a.symbol, a.value);
             for (NodeId r : b.residuals) {
@@ -204,20 +255,7 @@ void build_jacobian(Dae& dae, ReductionRules& rules) {
                 for (std::int32_t seed : numeric)
                     entries.push_back({row, seed < n_y ? seed : seed - n_y, symbolic::kNoNode,
                                        symbolic::kNoNode, true});
-                std::stable_sort(entries.begin(), entries.end(),
-                                 [](const auto& x, const auto& y) { return x.column < y.column; });
-                std::size_t kept = 0;
-                for (std::size_t i = 0; i < entries.size(); ++i) {
-                    if (kept > 0 && entries[kept - 1].column == entries[i].column) {
-                        auto& e = entries[kept - 1];
-                        if (entries[i].d_y != symbolic::kNoNode) e.d_y = entries[i].d_y;
-                        if (entries[i].d_yp != symbolic::kNoNode) e.d_yp = entries[i].d_yp;
-                        e.numeric = e.numeric || entries[i].numeric;
-                    } else {
-                        entries[kept++] = entries[i];
-                    }
-                }
-                entries.resize(kept);
+                merge_columns(entries);
                 dae.jacobian.insert(dae.jacobian.end(), entries.begin(), entries.end());
                 ++row;
             }

@@ -64,7 +64,10 @@ public:
             for (const Assignment& a : b.inner)
                 out_ << fmt::format("{}      {} := {}\n", indent, name(a.symbol), expr(a.value));
             for (NodeId r : b.residuals) out_ << fmt::format("{}      0 = {}\n", indent, expr(r));
-            if (b.kind == BlockKind::Linear) {
+            if (b.kind == BlockKind::Linear && b.matrix.empty()) {
+                out_ << fmt::format("{}      matrix: assembled at run time ({} evaluations)\n",
+                                    indent, b.tearing.size() + 1);
+            } else if (b.kind == BlockKind::Linear) {
                 const std::size_t n = b.tearing.size();
                 for (std::size_t i = 0; i < n; ++i) {
                     std::string row;

@@ -197,8 +197,7 @@ std::optional<Dae> reduce(flat::FlatModel model, syntax::Diagnostics& diags,
         Stopwatch t;
         detail::build_jacobian(dae, rules);
         std::int64_t rows = 0;
-        for (const Block& b : dae.blocks)
-            if (b.kind == BlockKind::Residual) rows += static_cast<std::int64_t>(b.residuals.size());
+        for (const Block& b : dae.blocks) rows += block_rows(dae, b);
         dae.passes.push_back({"jacobian",
                               static_cast<std::int64_t>(dae.states.size() +
                                                         dae.algebraic_components.size()),

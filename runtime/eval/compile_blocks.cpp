@@ -32,30 +32,68 @@ void Compiler::block(const dae::Block& b, std::int32_t block_index, std::int32_t
     switch (b.kind) {
     case dae::BlockKind::Explicit: assignments(b.inner); break;
     case dae::BlockKind::Linear: {
-        // A z = -r(0): residuals at z = 0 give the right-hand side, the matrix is free of z.
+        // A z = -r(0): residuals at z = 0 give the right-hand side; the matrix is free of z,
+        // written out symbolically or, when empty, assembled from r(e_j) - r(0).
         const auto n = static_cast<std::int32_t>(b.tearing.size());
         LinearSystem ls;
         ls.n = n;
         ls.matrix = scratch(n * n);
         ls.rhs = scratch(n);
         ls.block = block_index;
-        const std::size_t mark = scope_begin();  // values at z = 0 are provisional
-        for (std::int32_t z : b.tearing) emit(Op::Copy, z, constant(0));
-        assignments(b.inner);
-        for (std::int32_t i = 0; i < n; ++i) {
-            set_span(equation_span(dae_, b.residual_equations[static_cast<std::size_t>(i)],
-                                   in_init_));
-            emit(Op::Neg, ls.rhs + i, value(b.residuals[static_cast<std::size_t>(i)]));
+        // State derivatives among the unknowns: IDA's y' is kept for the row y' - z (ODE form).
+        std::vector<std::pair<std::int32_t, std::int32_t>> given;  // (tearing index, saved slot)
+        for (std::int32_t j = 0; j < n; ++j) {
+            const std::int32_t z = b.tearing[static_cast<std::size_t>(j)];
+            if (dae_.roles[static_cast<std::size_t>(z)] != dae::Role::StateDerivative) continue;
+            const std::int32_t saved = scratch(1);
+            emit(Op::Copy, saved, z);
+            given.emplace_back(j, saved);
         }
-        for (std::int32_t k = 0; k < n * n; ++k)
-            value_into(b.matrix[static_cast<std::size_t>(k)], ls.matrix + k);
-        scope_end(mark);
+        auto residuals_into = [&](std::int32_t first, bool negate) {
+            for (std::int32_t i = 0; i < n; ++i) {
+                set_span(equation_span(dae_, b.residual_equations[static_cast<std::size_t>(i)],
+                                       in_init_));
+                const std::int32_t r = value(b.residuals[static_cast<std::size_t>(i)]);
+                if (negate) emit(Op::Neg, first + i, r);
+                else emit(Op::Copy, first + i, r);
+            }
+        };
+        {
+            const std::size_t mark = scope_begin();  // values at z = 0 are provisional
+            for (std::int32_t z : b.tearing) emit(Op::Copy, z, constant(0));
+            assignments(b.inner);
+            residuals_into(ls.rhs, true);
+            if (!b.matrix.empty())
+                for (std::int32_t k = 0; k < n * n; ++k)
+                    value_into(b.matrix[static_cast<std::size_t>(k)], ls.matrix + k);
+            scope_end(mark);
+        }
+        if (b.matrix.empty()) {
+            // column j: r(e_j) - r(0) = r(e_j) + rhs, into a column scratch, then the matrix
+            const std::int32_t column = scratch(n);
+            for (std::int32_t j = 0; j < n; ++j) {
+                const std::size_t mark = scope_begin();
+                for (std::int32_t k = 0; k < n; ++k)
+                    emit(Op::Copy, b.tearing[static_cast<std::size_t>(k)], constant(k == j ? 1.0 : 0.0));
+                assignments(b.inner);
+                residuals_into(column, false);
+                for (std::int32_t i = 0; i < n; ++i)
+                    emit(Op::Add, ls.matrix + i * n + j, column + i, ls.rhs + i);
+                scope_end(mark);
+            }
+        }
         const auto index = static_cast<std::int32_t>(program_->linear_systems.size());
         program_->linear_systems.push_back(ls);
         emit(Op::LinearSolve, 0, index);
         for (std::int32_t j = 0; j < n; ++j)
             emit(Op::Copy, b.tearing[static_cast<std::size_t>(j)], ls.rhs + j);
         assignments(b.inner);
+        if (!in_init_)
+            for (const auto& [j, saved] : given) {
+                const std::int32_t row = new_temp();
+                emit(Op::Sub, row, saved, b.tearing[static_cast<std::size_t>(j)]);
+                emit(Op::StoreOut, next_out++, row);
+            }
         break;
     }
     case dae::BlockKind::Residual:

@@ -28,9 +28,15 @@ std::string print_node(const dae::Dae& dae, dae::NodeId node) {
 std::int32_t row_equation(const dae::Dae& dae, std::int32_t row) {
     std::int32_t k = 0;
     for (const dae::Block& b : dae.blocks) {
-        if (b.kind != dae::BlockKind::Residual) continue;
-        for (std::int32_t eq : b.residual_equations)
-            if (k++ == row) return eq;
+        if (b.kind == dae::BlockKind::Residual) {
+            for (std::int32_t eq : b.residual_equations)
+                if (k++ == row) return eq;
+        } else if (b.kind == dae::BlockKind::Linear) {
+            // an ODE-form row y' - z of a linear loop: the loop's first residual equation
+            const std::int32_t rows = dae::block_rows(dae, b);
+            if (row < k + rows) return b.residual_equations.empty() ? -1 : b.residual_equations.front();
+            k += rows;
+        }
     }
     return -1;
 }
