@@ -163,10 +163,24 @@ bool IdaSession::learn_derivative_rows(double t) {
     return std::all_of(row_column_.begin(), row_column_.end(), [](std::int32_t c) { return c >= 0; });
 }
 
-bool IdaSession::try_derivative_rows(double t) {
-    double* yp = N_VGetArrayPointer(yp_);
+bool IdaSession::try_derivative_rows(double t) { return correct_derivatives(t, y(), yp()); }
+
+bool IdaSession::derivatives_explicit(double t, const double* y, double* yp) {
+    if (m_.size() == 0 || explicit_form_known_bad_) return false;
+    if (!rows_learned_) {
+        rows_learned_ = learn_derivative_rows(t);
+        if (!rows_learned_) {
+            explicit_form_known_bad_ = true;  // its structure has no explicit form
+            return false;
+        }
+    }
+    std::copy_n(yp, n_, saved_yp_.begin());
+    return correct_derivatives(t, y, yp);
+}
+
+bool IdaSession::correct_derivatives(double t, const double* y, double* yp) {
     double* f = scratch_.data();
-    m_.run_residual(t, y(), yp, f);
+    m_.run_residual(t, y, yp, f);
     bool ok = m_.error() == 0;
     for (std::int64_t i = 0; ok && i < n_; ++i) {
         const auto r = static_cast<std::size_t>(i);
@@ -174,7 +188,7 @@ bool IdaSession::try_derivative_rows(double t) {
         yp[row_column_[r]] -= f[r] / row_coefficient_[r];
     }
     if (ok) {
-        m_.run_residual(t, y(), yp, f);
+        m_.run_residual(t, y, yp, f);
         ok = m_.error() == 0;
         // F balances terms of the size of y' (times the row's coefficient): zero to rounding
         for (std::int64_t i = 0; ok && i < n_; ++i) {

@@ -52,6 +52,12 @@ public:
     /// y'[col] -= F[row] / c is exact. True if F(t, y, y') is then zero to rounding (checked at
     /// every call); otherwise yp() is unchanged and the caller re-initializes with calc_ic.
     bool explicit_derivatives(double t);
+    /// The same correction of a y' given with y at t (an output instant inside the last step, an
+    /// event's left limit): IDA's y' there is only as accurate as the step's error test, and the
+    /// derivatives written to the result (der(x), accelerations, variables aliased to them)
+    /// should satisfy the model's equations at the written y. False (yp unchanged) where the
+    /// model has no explicit state form.
+    bool derivatives_explicit(double t, const double* y, double* yp);
     /// Goes on after an event at t = the end of the last step (a sample instant, a stop time)
     /// without a restart: y is continuous there and only y' jumps, from `yp_before` to yp(), so
     /// the history polynomial is corrected by (s - t) (y'(t+) - y'(t-)) and IDA keeps its order
@@ -105,6 +111,7 @@ private:
     std::vector<double> scratch_;  // residual output of the root function
     bool learn_derivative_rows(double t);
     bool try_derivative_rows(double t);
+    bool correct_derivatives(double t, const double* y, double* yp);
     std::vector<double> saved_yp_;  // explicit_derivatives' y' to fall back to
     // explicit_derivatives: the y' component and its coefficient of each residual row
     std::vector<std::int32_t> row_column_;

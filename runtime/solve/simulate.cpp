@@ -142,6 +142,18 @@ private:
     static constexpr double kStallFraction = 1e-7;
     /// Moves the event time just past the root so that the relations that crossed have flipped.
     double past_root(double t);
+    /// Whether a relation's fresh value differs from its frozen one at the end of a step that
+    /// IDA reported no root in: its function was exactly zero when IDA (re)started (`time > 0`
+    /// at t = 0, a friction speed `w > 0` after breakaway) and then left zero toward the other
+    /// value; IDA's root finding only reports sign changes, so it never sees this crossing.
+    bool relation_left_zero();
+    /// Notes the relations whose function is exactly zero now, as IDA (re)starts: only these
+    /// can leave zero unseen. (A relation in an if-branch not taken keeps a stale frozen value,
+    /// so comparing every relation after every step would see differences that no event fixes.)
+    void note_zero_relations();
+    /// The earliest time in the last step at which relation_left_zero holds (bisection on IDA's
+    /// interpolation; y, y' of IDA are set there); usually just after the step's start.
+    double locate_left_zero(double t);
     bool emit_outputs_until(double t, bool inclusive);
 
     const dae::Dae& dae_;
@@ -154,8 +166,12 @@ private:
     std::unique_ptr<JacobianFill> jac_;
     std::unique_ptr<IdaSession> ida_;
     std::unique_ptr<EventHandler> events_;
-    std::vector<double> f_, out_y_, out_yp_, asserts_, g_, yp_before_;
+    std::vector<double> f_, out_yp_, asserts_, g_, yp_before_;
     std::vector<int> roots_found_;
+    std::vector<std::int8_t> relation_sense_;  ///< per relation: +1 `>`, 2 `>=`, -1 `<`, -2 `<=`, 0 other
+    bool missed_crossing_ = false;             ///< the event being handled is relation_left_zero's
+    std::vector<std::size_t> zero_relations_;  ///< relations at exactly zero since the last (re)start
+    std::vector<double> yp_step_start_;        ///< y' before the step, while zero_relations_ is not empty
     std::vector<int> assert_level_;  // 1 error, 2 warning
     std::vector<bool> warned_;
     std::int64_t next_output_ = 0;
@@ -180,6 +196,7 @@ bool Run::emit_outputs_until(double t, bool inclusive) {
         ++next_output_;
         if (to <= t_ - SampleClock::time_epsilon(t_)) continue;  // already written (an event row)
         if (!ida_->interpolate(std::min(to, t))) continue;
+        ida_->derivatives_explicit(std::min(to, t), ida_->interpolated_y(), ida_->interpolated_yp());
         // the integrator's steps need not meet a point where a block is singular or a function
         // fails, an output instant can: it must not be written as NaN
         const double error = evaluate_at(to, ida_->interpolated_y(), ida_->interpolated_yp());
@@ -218,8 +235,52 @@ bool Run::check_asserts(double t) {
     return true;
 }
 
+bool Run::relation_left_zero() {
+    if (zero_relations_.empty()) return false;
+    m_->zero_crossings->run(m_->frame.data(), nullptr, nullptr, g_.data());
+    const auto rel = static_cast<std::size_t>(m_->layout.relation);
+    for (std::size_t k : zero_relations_) {
+        const double g = g_[k];
+        if (g == 0 || !std::isfinite(g)) continue;
+        const bool fresh = relation_sense_[k] > 0 ? g > 0 : g < 0;
+        if (fresh != (m_->frame[rel + k] != 0)) return true;
+    }
+    return false;
+}
+
+void Run::note_zero_relations() {
+    zero_relations_.clear();
+    if (relation_sense_.empty()) return;
+    m_->zero_crossings->run(m_->frame.data(), nullptr, nullptr, g_.data());
+    for (std::size_t k = 0; k < relation_sense_.size(); ++k)
+        if (relation_sense_[k] != 0 && g_[k] == 0) zero_relations_.push_back(k);
+}
+
+double Run::locate_left_zero(double t) {
+    const double lo0 = t - std::abs(ida_->last_step());
+    double lo = lo0, hi = t;
+    for (int k = 0; k < 200 && hi - lo > 4 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(hi)); ++k) {
+        const double mid = lo + (hi - lo) / 2;
+        if (!ida_->interpolate(mid)) break;
+        evaluate_at(mid, ida_->interpolated_y(), ida_->interpolated_yp());
+        (relation_left_zero() ? hi : lo) = mid;
+    }
+    if (hi != t && ida_->interpolate(hi)) {
+        // y from the interpolation; y' not: the first steps after a restart are of order 1,
+        // whose interpolated y' is the end's y' all through the step (IDACalcIC after the event
+        // would accept it, as it weighs y' errors by the step). y' between the step's ends.
+        const double w = (hi - lo0) / (t - lo0);
+        double* yp = ida_->yp();
+        for (std::int64_t i = 0; i < ida_->size(); ++i)
+            yp[i] = yp_step_start_[i] + w * (yp[i] - yp_step_start_[i]);
+        std::copy_n(ida_->interpolated_y(), ida_->size(), ida_->y());
+    }
+    evaluate_at(hi, ida_->y(), ida_->yp());
+    return hi;
+}
+
 double Run::past_root(double t) {
-    if (roots_found_.empty()) return t;
+    if (roots_found_.empty() || missed_crossing_) return t;
     IDAGetRootInfo(ida_->mem(), roots_found_.data());
     double te = t, h = 4 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t));
     for (int attempt = 0; attempt < 30; ++attempt, h *= 4) {
@@ -241,8 +302,12 @@ double Run::past_root(double t) {
 bool Run::handle_event(double t, bool state_event, SimulationStatus& stop) {
     double* y = ida_->y();
     double* yp = ida_->yp();
+    // the left limit, with y' consistent with y (IDA's y' stays: its history needs it)
+    out_yp_.assign(yp, yp + ida_->size());
+    ida_->derivatives_explicit(t, y, out_yp_.data());
+    evaluate_at(t, y, out_yp_.data());
+    if (!row(t)) return false;
     evaluate_at(t, y, yp);
-    if (!row(t)) return false;  // the left limit
     double te = state_event ? past_root(t) : t;
     if (state_event) ++result_.stats.state_events;
     SampleClock& clock = *clock_;
@@ -311,6 +376,7 @@ bool Run::handle_event(double t, bool state_event, SimulationStatus& stop) {
         evaluate_at(te, y, yp);
     }
     events_->record_conditions();
+    note_zero_relations();
     if (!check_asserts(te)) return false;
     if (outcome.changed && !row(te)) return false;  // the right limit
     if (outcome.terminated) {
@@ -337,6 +403,21 @@ SimulationResult Run::run() {
     asserts_.assign(static_cast<std::size_t>(std::max(model_.assertions.outputs, 1)), 0.0);
     g_.assign(static_cast<std::size_t>(std::max(m_->layout.relations, 1)), 0.0);
     roots_found_.assign(static_cast<std::size_t>(m_->layout.relations), 0);
+    for (dae::NodeId z : dae_.zero_crossings) {
+        const symbolic::Node& node = dae_.system.dag.node(z);
+        std::int8_t sense = 0;
+        if (node.kind == symbolic::Kind::Compare) {
+            switch (static_cast<symbolic::Cmp>(node.op)) {
+            case symbolic::Cmp::Gt: sense = 1; break;
+            case symbolic::Cmp::Ge: sense = 2; break;
+            case symbolic::Cmp::Lt: sense = -1; break;
+            case symbolic::Cmp::Le: sense = -2; break;
+            default: break;
+            }
+        }
+        relation_sense_.push_back(sense);
+    }
+    if (relation_sense_.size() != static_cast<std::size_t>(m_->layout.relations)) relation_sense_.clear();
     for (const dae::Assertion& a : dae_.system.assertions) assert_level_.push_back(assertion_level(*m_, a.level));
     warned_.assign(assert_level_.size(), false);
     t_ = options_.start_time;
@@ -355,6 +436,7 @@ SimulationResult Run::run() {
         return fail(message);
     }
     events_->record_conditions();
+    note_zero_relations();
     m_->copy_symbols_to_pre();
     m_->set_flags(false, false);
     if (!ida_->start(t_, message)) {
@@ -401,13 +483,24 @@ SimulationResult Run::run() {
         }
         ida_->health.clear();
         double tret = t_;
+        if (!zero_relations_.empty()) yp_step_start_.assign(ida_->yp(), ida_->yp() + ida_->size());
         int flag = IDASolve(ida_->mem(), options_.stop_time, &tret, ida_->y_vector(), ida_->yp_vector(), IDA_ONE_STEP);
         if (flag < 0) {
             t_ = tret;
             return fail(report_ida_failure(*m_, *ida_, flag, tret, diags_));
         }
         const bool at_sample = flag == IDA_TSTOP_RETURN && std::abs(tret - next_sample) <= SampleClock::time_epsilon(tret);
-        const bool event = flag == IDA_ROOT_RETURN || at_sample;
+        bool event = flag == IDA_ROOT_RETURN || at_sample;
+        if (!event) {  // a crossing IDA cannot see (relation_left_zero): a state event
+            evaluate_at(tret, ida_->y(), ida_->yp());
+            missed_crossing_ = relation_left_zero();
+            if (missed_crossing_) {
+                tret = locate_left_zero(tret);
+                event = true;
+            } else if (!zero_relations_.empty()) {  // those that left zero did not flip
+                std::erase_if(zero_relations_, [&](std::size_t k) { return g_[k] != 0; });
+            }
+        }
         if (!emit_outputs_until(tret, !event)) return fail(result_.message);
         t_ = tret;
         if (stalled(tret)) return fail(result_.message);
@@ -417,7 +510,9 @@ SimulationResult Run::run() {
         if (!check_asserts(tret)) return fail(result_.message);
         if (event) {
             tstop = std::numeric_limits<double>::quiet_NaN();
-            if (!handle_event(tret, flag == IDA_ROOT_RETURN, stop)) return fail(result_.message);
+            const bool handled = handle_event(tret, flag == IDA_ROOT_RETURN || missed_crossing_, stop);
+            missed_crossing_ = false;
+            if (!handled) return fail(result_.message);
             if (stop != SimulationStatus::Finished) break;
             if (!emit_outputs_until(t_, true)) return fail(result_.message);
         }
