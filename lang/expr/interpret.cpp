@@ -2,6 +2,7 @@
 // defaults, sizing locals, executing the algorithm, collecting outputs. Recursion is bounded by
 // EvalLimits::max_call_depth, loops by max_loop_iterations (a budget shared by one evaluation).
 #include "lang/expr/eval_internal.hpp"
+#include "lang/expr/native_functions.hpp"
 #include "lang/expr/types.hpp"
 
 #include <fmt/format.h>
@@ -160,6 +161,11 @@ Evaluator::call(std::int32_t index, std::vector<std::optional<Value>> args, Span
         }
         auto v = eval(*d.default_value);
         if (!v || !bind(slot, std::move(*v), d.default_value->span)) return std::nullopt;
+    }
+    if (NativeFunction native = native_function(fn.name)) {  // computed in C++ (native_functions.hpp)
+        std::vector<Value> in;
+        for (std::int32_t slot : fn.inputs) in.push_back(*frame.locals.at(static_cast<std::size_t>(slot)));
+        return native(in, site, diags_);
     }
     // outputs and protected: bindings, or zero-filled arrays of known size so elements can be set
     for (std::size_t slot = 0; slot < fn.locals.size(); ++slot) {

@@ -12,6 +12,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <functional>
 #include <unordered_map>
 
@@ -156,6 +158,8 @@ private:
     std::optional<Shaped> elementwise(Op op, Shaped a, Shaped b, Span span);
     std::optional<Shaped> binary_expr(const Expr& e);
     std::optional<Shaped> if_expr(const Expr& e);
+    /// The branch of an if-expression chosen at translation time, when its branches' sizes differ.
+    std::optional<std::size_t> structural_branch(const Expr& e);
     std::optional<Shaped> index_expr(const Expr& e);
     std::optional<Shaped> reduction(const Expr& e);
     std::optional<Shaped> builtin(const Expr& e);
@@ -346,6 +350,20 @@ std::optional<Shaped> Scalarizer::opaque_call(const Expr& e, std::vector<ExprPtr
     auto t = type_of(*c, types_, diags_);
     if (!t) return std::nullopt;
     if (t->is_scalar() || t->no_value) return scalar(c);
+    if (std::find(t->dims.begin(), t->dims.end(), -1) != t->dims.end()) {
+        // a result sized by the function's algorithm (`output Real t[:, :]`): its size is known
+        // when the call can be evaluated now (all arguments known), as for a table read from a
+        // file; otherwise it stays unknown (S241 where an element is needed)
+        if (auto v = try_evaluate(*c, eval_)) return expand(*expr::constant(std::move(*v), e.span));
+        if (std::all_of(c->args.begin(), c->args.end(),
+                        [&](const ExprPtr& a) { return !a || is_literal(a) || try_evaluate(*a, eval_); })) {
+            // known arguments: evaluated with diagnostics, which also give a native function
+            // the file of the call (a table file relative to the model); a failure says why
+            const std::size_t before = diags_.error_count();
+            if (auto v = evaluate(*c, eval_, diags_)) return expand(*expr::constant(std::move(*v), e.span));
+            if (diags_.error_count() != before) return std::nullopt;
+        }
+    }
     Shaped s;
     s.dims = t->dims;
     s.opaque = c;
@@ -458,9 +476,36 @@ std::optional<Shaped> Scalarizer::binary_expr(const Expr& e) {
     }
 }
 
+std::optional<std::size_t> Scalarizer::structural_branch(const Expr& e) {
+    // Branches whose sizes differ, or one whose size only its evaluation tells (a table read from
+    // a file), need their condition at translation time (Modelica 3.6.6: the conditions are then
+    // parameter expressions); the branch not taken is never expanded, so `if tableOnFile then
+    // readCSV(fileName) else table` does not read a file it will not use.
+    const std::size_t n = e.args.size();
+    std::optional<std::vector<std::int64_t>> dims;
+    bool uniform = true;
+    for (std::size_t i = 1; i <= n; i += 2) {
+        const std::size_t branch = std::min(i, n - 1);  // the then-branches, then the else
+        syntax::Diagnostics quiet(diags_.sources());
+        auto t = type_of(*e.args[branch], types_, quiet);
+        if (!t) return std::nullopt;
+        if (std::find(t->dims.begin(), t->dims.end(), -1) != t->dims.end() || (dims && *dims != t->dims))
+            uniform = false;
+        dims = t->dims;
+    }
+    if (uniform) return std::nullopt;
+    for (std::size_t i = 0; i + 1 < n; i += 2) {
+        auto v = try_evaluate(*e.args[i], eval_);
+        if (!v || v->type != ScalarType::Boolean || !v->is_scalar()) return std::nullopt;
+        if (v->as_bool()) return i + 1;
+    }
+    return n - 1;
+}
+
 std::optional<Shaped> Scalarizer::if_expr(const Expr& e) {
     std::size_t n = e.args.size();
     if (n % 2 != 1) return none("S200", e.span, "malformed if-expression");
+    if (auto chosen = structural_branch(e)) return expand(e.args[*chosen], e.span);
     std::vector<ExprPtr> conds;
     std::vector<Shaped> branches;
     for (std::size_t i = 0; i + 1 < n; i += 2) {

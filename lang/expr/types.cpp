@@ -310,6 +310,7 @@ std::optional<ExprType> Typer::if_expr(const Expr& e) {
     std::size_t n = e.args.size();
     if (n % 2 != 1) return fail("S200", e.span, "malformed if-expression");
     std::optional<ExprType> result;
+    bool sizes_differ = false;
     for (std::size_t i = 0; i < n; ++i) {
         bool is_cond = i + 1 < n && i % 2 == 0;
         auto t = type(e.args[i], e.span);
@@ -331,7 +332,32 @@ std::optional<ExprType> Typer::if_expr(const Expr& e) {
                         fmt::format("if-expression branches have different types: `{}` and `{}`",
                                     text(*result), text(*t)));
         result->scalar = promote(*result, *t);
+        if (result->dims != t->dims) sizes_differ = true;
         result->dims = merge_dims(result->dims, t->dims);
+    }
+    if (sizes_differ) {
+        // branches of different (or unknown) sizes: the size is the chosen branch's, when the
+        // conditions can be evaluated now (the scalarizer then expands only that branch)
+        EvalContext* ev = ctx_.evaluator();
+        std::size_t chosen = n - 1;
+        for (std::size_t i = 0; i + 1 < n; i += 2) {
+            std::optional<Value> v = ev ? try_evaluate(*e.args[i], *ev) : std::nullopt;
+            if (!v || v->type != ScalarType::Boolean || !v->is_scalar()) {
+                // which branch is not known yet: neither is the size where the branches differ
+                // (a caller that needs it evaluates the whole expression)
+                for (std::size_t b = 1; b <= n; b += 2) {
+                    auto t = type(e.args[std::min(b, n - 1)], e.span);
+                    for (std::size_t d = 0; t && d < t->dims.size() && d < result->dims.size(); ++d)
+                        if (t->dims[d] != result->dims[d]) result->dims[d] = -1;
+                }
+                return result;
+            }
+            if (v->as_bool()) {
+                chosen = i + 1;
+                break;
+            }
+        }
+        return type(e.args[chosen], e.span);
     }
     return result;
 }

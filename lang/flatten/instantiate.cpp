@@ -709,6 +709,25 @@ bool Flattener::expand(Instance* node) {
                     expr::type_of(*e, type_ctx, diags);
                     if (diags.error_count() != before) return fail();
                 }
+                // an if-expression whose branches differ in size (a table inline or from a
+                // file): the chosen branch's size counts, and its condition must be structural.
+                // (The flat binding holds placeholders for parameters here, so neither its type
+                // nor its evaluation can choose the branch.)
+                const bool branches_differ = t && e->kind == flat::ExprKind::If && [&] {
+                    std::optional<std::vector<std::int64_t>> first;
+                    for (std::size_t b = 1; b <= e->args.size(); b += 2) {
+                        auto bt = expr::type_of(*e->args[std::min(b, e->args.size() - 1)], type_ctx, quiet);
+                        if (!bt || (first && *first != bt->dims)) return true;
+                        if (std::find(bt->dims.begin(), bt->dims.end(), -1) != bt->dims.end()) return true;
+                        first = bt->dims;
+                    }
+                    return false;
+                }();
+                if (branches_differ) {
+                    auto v = eval_structural(*mod->binding, ctx, "binding of branches of different sizes");
+                    if (!v) return fail();
+                    t->dims = v->dims;
+                }
                 if (t && t->dims.size() > k && t->dims[k] < 0) {
                     // a size known only by evaluation (e.g. a range with parameter bounds)
                     auto ev = expr::try_evaluate(*e, eval_ctx);

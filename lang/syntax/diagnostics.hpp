@@ -53,6 +53,8 @@ public:
     std::size_t error_count() const { return error_count_; }
     bool has_errors() const { return error_count_ != 0; }
     const std::vector<Diagnostic>& all() const { return list_; }
+    /// The files the spans refer to (e.g. to resolve a path relative to the file of a call).
+    const SourceManager& sources() const { return sources_; }
 
     /// Prints every diagnostic in the format above (with a summary line when errors were dropped).
     void render(std::ostream& out) const;
