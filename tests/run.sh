@@ -12,6 +12,10 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${LBRM_BUILD_DIR:-$root/build}"
 jobs="${LBRM_JOBS:-2}"
 start=$SECONDS
+# a compiler cache where one is installed (.ci/run installs it: CI runs on one machine, so the
+# objects of the last run are reused; a fresh machine just fills it)
+launcher=()
+if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 failed=()
 summary=()
 
@@ -39,7 +43,7 @@ stage "release build (g++, RelWithDebInfo, -Werror)"
 release="$build/release"
 # (no debug information: it is most of the compile and link time, and no test needs it)
 cmake -S "$root" -B "$release" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=g++ \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g0 -DNDEBUG" -DLBRM_WERROR=ON >/dev/null
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g0 -DNDEBUG" -DLBRM_WERROR=ON "${launcher[@]}" >/dev/null
 if cmake --build "$release" -j"$jobs"; then
     stage "release tests"
     run_ctest "release (g++)" "$release"
@@ -54,7 +58,7 @@ asan="$build/asan"
 # (-Wshadow=local is a g++ option; clang checks shadowing less finely and ignores it here)
 cmake -S "$root" -B "$asan" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_COMPILER=clang++-14 \
     -DCMAKE_CXX_FLAGS="-Wno-unknown-warning-option" -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
-    -DLBRM_WERROR=ON -DLBRM_SANITIZE=ON >/dev/null
+    -DLBRM_WERROR=ON -DLBRM_SANITIZE=ON "${launcher[@]}" >/dev/null
 # only what the unit and tests/lang cases need: the unit test executables and lbrm
 targets=(lbrm)
 for dir in "$root"/tests/unit/*/; do

@@ -13,8 +13,11 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 build=${LBRM_FUZZ_BUILD:-$root/build/fuzz}
 shared=${LBRM_SHARED_DIR:-$root/../shared}
 
+launcher=
+if command -v ccache >/dev/null; then launcher=-DCMAKE_CXX_COMPILER_LAUNCHER=ccache; fi
+# shellcheck disable=SC2086 # an empty launcher is no argument
 CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$build" -DLBRM_FUZZ=ON -DLBRM_TESTS=ON \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo >"$build.configure.log" 2>&1 ||
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo $launcher >"$build.configure.log" 2>&1 ||
     { cat "$build.configure.log"; exit 1; }
 # shellcheck disable=SC2086 # word splitting of the target list is intended
 cmake --build "$build" --target $targets -j2
