@@ -211,6 +211,13 @@ struct FlatModel {
     std::vector<Equation> equations;  ///< equations, initial equations and algorithms
     std::vector<Function> functions;
     Experiment experiment;
+    /// A component model checked alone (Modelica 3.6 section 4.7): one node of each spanning
+    /// tree of overdetermined connectors that has no root but reaches a top-level public
+    /// connector (its root is outside the class). Each such tree counts size(record) -
+    /// size(equalityConstraint residue) equations more; the model balances as a component but
+    /// cannot be simulated.
+    std::vector<std::string> unrooted;
+    std::int64_t unrooted_equations = 0;
 };
 
 }  // namespace lbrm::flat

@@ -437,6 +437,7 @@ void Flattener::check_balance() {
         equations += size_of(eq);
         mark_eq(eq);
     }
+    equations += model.unrooted_equations;
     if (unknowns == equations) return;
     const char* kind = root_cls && root_cls->def ? "model" : "class";
     if (root_cls && root_cls->restriction == ast::Restriction::Block) kind = "block";
@@ -574,6 +575,7 @@ ModelCounts count(const flat::FlatModel& model) {
         if (eq.initial) c.initial_equations += size_of(eq);
         else c.equations += size_of(eq);
     }
+    c.equations += model.unrooted_equations;
     return c;
 }
 

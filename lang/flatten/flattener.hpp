@@ -189,6 +189,11 @@ public:
     /// `zeros(n) = equalityConstraint(a, b)` for each broken edge.
     void add_equality_constraints();
     void translate_deferred();
+    /// the variables of an overdetermined instance (not its parameters)
+    std::int64_t unknowns_of(const Instance* node) const;
+    /// the size of the output of the instance's equalityConstraint (a constant), nullopt after
+    /// an error
+    std::optional<std::int64_t> equality_constraint_size(const Instance* node);
 
     // ---- flatten.cpp
     void create_variables(Instance* node);

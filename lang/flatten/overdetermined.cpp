@@ -16,6 +16,11 @@
 // which functions take); for records, which lbrm functions cannot take as arguments, a loop (a
 // kinematic loop of MultiBody frames) is reported as unsupported.
 //
+// A part without a root is an error, unless it reaches a public connector of the flattened class
+// itself: a component model checked alone (a joint, a fixed translation), whose root is outside.
+// Its tree is walked from that connector and counts size(record) - size(equalityConstraint
+// residue) equations more (4.7); FlatModel::unrooted marks the model as not simulatable.
+//
 // The spanning tree is found Kruskal-style with union-find: required edges first (a loop of them
 // is an error), then connect edges in statement order; a connect edge whose ends are already
 // joined closes a loop. Then a breadth-first walk from each root gives the tree's parents.
@@ -379,13 +384,33 @@ void Flattener::build_connection_graph() {
             if (!fresh && r.priority < it->second->priority) it->second = &r;
         }
     }
-    std::vector<std::size_t> roots;
+    // per part, its first node in a top-level public connector of the flattened class
+    std::unordered_map<std::size_t, std::size_t> interface_node;
+    for (std::size_t n = 0; n < nodes.size(); ++n) {
+        const Instance* c = nodes[n];
+        while (c->parent && c->parent != root.get()) c = c->parent;
+        if (c->parent == root.get() && c->in_connector &&
+            c->visibility == ast::Visibility::Public)
+            interface_node.emplace(tree_dsu.find(n), n);
+    }
+    std::vector<std::size_t> roots, walk_from;
     for (std::size_t n = 0; n < nodes.size(); ++n) {
         if (tree_dsu.find(n) != n) continue;  // n names its part (the earliest member)
         if (auto d = definite.find(n); d != definite.end()) {
             roots.push_back(id[d->second->node]);
         } else if (auto p = potential.find(n); p != potential.end()) {
             roots.push_back(id[p->second->node]);
+        } else if (auto t = interface_node.find(n); t != interface_node.end()) {
+            // a component model checked alone (4.7): the tree hangs from a top-level connector
+            // whose root is outside; it counts size(record) - size(residue) equations more
+            std::optional<std::int64_t> residue = equality_constraint_size(nodes[t->second]);
+            if (!residue) {
+                failed = true;
+                continue;
+            }
+            walk_from.push_back(t->second);
+            model.unrooted.push_back(nodes[t->second]->path());
+            model.unrooted_equations += unknowns_of(nodes[t->second]) - *residue;
         } else {
             diags.error("F021", span_of_part(n, first_span[n]),
                         fmt::format("the overdetermined connector `{}` is not connected to a "
@@ -397,8 +422,9 @@ void Flattener::build_connection_graph() {
     }
     if (failed) return;
     std::vector<char> seen(nodes.size(), 0);  // the parts are disjoint: one pass over all
+    for (std::size_t r : roots) od_selected_roots.insert(nodes[r]);
+    roots.insert(roots.end(), walk_from.begin(), walk_from.end());
     for (std::size_t r : roots) {
-        od_selected_roots.insert(nodes[r]);
         std::deque<std::size_t> queue{r};
         seen[r] = 1;
         while (!queue.empty()) {
@@ -412,6 +438,42 @@ void Flattener::build_connection_graph() {
             }
         }
     }
+}
+
+std::int64_t Flattener::unknowns_of(const Instance* node) const {
+    if (node->prefix.variability == ast::Variability::Parameter ||
+        node->prefix.variability == ast::Variability::Constant)
+        return 0;
+    if (node->kind == InstKind::Scalar) return node->scalar_count();
+    std::int64_t n = 0;
+    for (const auto& ch : node->children) n += unknowns_of(ch.get());
+    return n;
+}
+
+std::optional<std::int64_t> Flattener::equality_constraint_size(const Instance* node) {
+    const ElementEntry* entry = node->cls->find_local("equalityConstraint");
+    ClassNode* fn = entry ? tree.class_of(*entry, node->cls) : nullptr;
+    if (fn && (fn->elaborated || tree.elaborate(fn))) {
+        for (const auto& e : fn->elements) {
+            if (e.is_class || !e.element || e.element->prefix.causality != ast::Causality::Output)
+                continue;
+            TranslateCtx ctx;
+            ctx.env = Env{fn, nullptr};
+            std::int64_t n = 1;
+            for (const auto* dims : {&e.element->type_dims, &e.element->dims})
+                for (const auto& d : *dims) {
+                    auto v = d ? eval_structural(*d, ctx, "the size of the residue") : std::nullopt;
+                    if (!v || v->type != flat::ScalarType::Integer || !v->is_scalar())
+                        return std::nullopt;
+                    n *= v->as_integer();
+                }
+            return n;
+        }
+    }
+    diags.error("F020", syntax::Span{},
+                fmt::format("`{}.equalityConstraint` needs one output whose size is a constant",
+                            node->cls->name));
+    return std::nullopt;
 }
 
 flat::ExprPtr Flattener::connections_query(const ast::Expr& call, const std::string& op,
