@@ -7,10 +7,50 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <map>
 
 namespace lbrm::solve {
+
+namespace {
+constexpr std::size_t kMaxMixedSize = 400;  ///< IDA components up to which mixed systems are solved
+constexpr int kMaxNewton = 20;
+constexpr int kMaxRelationRounds = 16;
+constexpr std::size_t kMaxCyclingRelations = 8;
+
+/// Dense LU with partial pivoting of the column-major n x n `a`, then the solve of a x = b (b is
+/// overwritten). False if singular.
+bool lu_solve(std::vector<double>& a, std::vector<std::int32_t>& piv, double* b, std::size_t n) {
+    double scale = 0;
+    for (double v : a) scale = std::max(scale, std::abs(v));
+    const double tiny = static_cast<double>(n) * 1e-15 * scale;
+    auto at = [&](std::size_t r, std::size_t c) -> double& { return a[c * n + r]; };
+    for (std::size_t k = 0; k < n; ++k) {
+        std::size_t p = k;
+        for (std::size_t r = k + 1; r < n; ++r)
+            if (std::abs(at(r, k)) > std::abs(at(p, k))) p = r;
+        if (!(std::abs(at(p, k)) > tiny)) return false;
+        piv[k] = static_cast<std::int32_t>(p);
+        if (p != k) {
+            for (std::size_t c = 0; c < n; ++c) std::swap(at(k, c), at(p, c));
+            std::swap(b[k], b[p]);
+        }
+        for (std::size_t r = k + 1; r < n; ++r) {
+            const double l = at(r, k) / at(k, k);
+            at(r, k) = l;
+            for (std::size_t c = k + 1; c < n; ++c) at(r, c) -= l * at(k, c);
+            b[r] -= l * b[k];
+        }
+    }
+    for (std::size_t k = n; k-- > 0;) {
+        double v = b[k];
+        for (std::size_t c = k + 1; c < n; ++c) v -= at(k, c) * b[c];
+        b[k] = v / at(k, k);
+    }
+    return true;
+}
+}  // namespace
 
 EventHandler::EventHandler(LoadedModel& m) : m_(m) {
     std::vector<bool> is_discrete(static_cast<std::size_t>(m.layout.symbols), false);
@@ -37,6 +77,41 @@ EventHandler::EventHandler(LoadedModel& m) : m_(m) {
     reinit_.assign(reinits, 0.0);
     residual_.assign(std::max<std::size_t>(m.size(), 1), 0.0);
     relations_before_.assign(static_cast<std::size_t>(m.layout.relations), 0.0);
+    // the unknowns and rows of the mixed systems: the Residual blocks torn to an algebraic
+    // component, with their other tearing variables (state derivatives, in y'); the states and
+    // every other y' stay as IDA has them, so the relations see what IDA's zero crossings see
+    std::vector<std::int32_t> component_of_derivative(static_cast<std::size_t>(m.layout.symbols), -1);
+    for (std::size_t i = 0; i < m.model.yp_symbols.size(); ++i)
+        if (m.model.yp_symbols[i] >= 0)
+            component_of_derivative[static_cast<std::size_t>(m.model.yp_symbols[i])] = static_cast<std::int32_t>(i);
+    bool representable = true;
+    std::int32_t row = 0;
+    for (const dae::Block& b : m.dae.blocks) {
+        bool mixed = false;
+        if (b.kind == dae::BlockKind::Residual)
+            for (std::int32_t v : b.tearing) {
+                const std::int32_t c = m.component_of_symbol[static_cast<std::size_t>(v)];
+                if (c >= 0 && m.model.yp_symbols[static_cast<std::size_t>(c)] < 0) mixed = true;
+            }
+        if (mixed) {
+            for (std::size_t k = 0; k < b.tearing.size(); ++k) {
+                const auto v = static_cast<std::size_t>(b.tearing[k]);
+                const std::int32_t c = m.component_of_symbol[v];
+                if (c >= 0 && m.model.yp_symbols[static_cast<std::size_t>(c)] < 0) {
+                    unknowns_.push_back({c, false});
+                } else if (component_of_derivative[v] >= 0) {
+                    unknowns_.push_back({component_of_derivative[v], true});
+                } else {
+                    representable = false;
+                    continue;
+                }
+                rows_.push_back(row + static_cast<std::int32_t>(k));
+            }
+        }
+        row += dae::block_rows(m.dae, b);
+    }
+    // a dense finite-difference Newton: meant for the small loops of mixed systems
+    has_algebraic_ = representable && !unknowns_.empty() && unknowns_.size() <= kMaxMixedSize;
 }
 
 void EventHandler::record_conditions() {
@@ -95,6 +170,7 @@ EventOutcome EventHandler::iterate(double t, double* y, double* yp, std::int32_t
         }
         ++out.iterations;
         m_.copy_symbols_to_pre();
+        if (has_algebraic_) solve_mixed(t, y, yp);
         m_.set_flags(true, false);
         m_.run_residual(t, y, yp, residual_.data());
         m_.when_conditions->run(m_.frame.data(), nullptr, nullptr, conditions_.data());
@@ -128,6 +204,116 @@ EventOutcome EventHandler::iterate(double t, double* y, double* yp, std::int32_t
     for (std::size_t k = 0; k < relations_before_.size(); ++k)
         if (m_.frame[rel + k] != relations_before_[k]) out.changed = true;
     return out;
+}
+
+bool EventHandler::newton(double t, double* y, double* yp) {
+    const std::size_t n = unknowns_.size();
+    auto unknown = [&](std::size_t j) -> double& {
+        return unknowns_[j].derivative ? yp[unknowns_[j].component] : y[unknowns_[j].component];
+    };
+    matrix_.resize(n * n);
+    step_.resize(n);
+    f_shifted_.resize(residual_.size());
+    pivot_.resize(n);
+    m_.set_flags(false, false);
+    for (int it = 0; it < kMaxNewton; ++it) {
+        m_.error() = 0;
+        m_.run_residual(t, y, yp, residual_.data());
+        double fnorm = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const double f = residual_[static_cast<std::size_t>(rows_[i])];
+            if (!std::isfinite(f)) return false;
+            fnorm = std::max(fnorm, std::abs(f));
+        }
+        if (fnorm == 0) return true;
+        for (std::size_t j = 0; j < n; ++j) {
+            double& z = unknown(j);
+            const double saved = z;
+            const double h = 1e-7 * std::max(1.0, std::abs(z));
+            z = saved + h;
+            m_.run_residual(t, y, yp, f_shifted_.data());
+            z = saved;
+            for (std::size_t i = 0; i < n; ++i) {
+                const auto r = static_cast<std::size_t>(rows_[i]);
+                matrix_[j * n + i] = (f_shifted_[r] - residual_[r]) / h;
+            }
+        }
+        for (std::size_t i = 0; i < n; ++i) step_[i] = -residual_[static_cast<std::size_t>(rows_[i])];
+        if (!lu_solve(matrix_, pivot_, step_.data(), n)) return false;
+        double rel = 0;
+        for (std::size_t j = 0; j < n; ++j) {
+            double& z = unknown(j);
+            z += step_[j];
+            rel = std::max(rel, std::abs(step_[j]) / std::max(1.0, std::abs(z)));
+        }
+        if (rel < 1e-12) {
+            m_.run_residual(t, y, yp, residual_.data());
+            return true;
+        }
+    }
+    return false;
+}
+
+bool EventHandler::solve_mixed(double t, double* y, double* yp) {
+    const std::size_t n = m_.size();
+    const auto rel = static_cast<std::size_t>(m_.layout.relation);
+    const std::size_t nrel = relations_before_.size();
+    const std::vector<double> y0(y, y + n), yp0(yp, yp + n);
+    auto relations = [&] { return std::vector<double>(m_.frame.begin() + static_cast<std::ptrdiff_t>(rel),
+                                                      m_.frame.begin() + static_cast<std::ptrdiff_t>(rel + nrel)); };
+    auto set_relations = [&](const std::vector<double>& r) {
+        std::copy(r.begin(), r.end(), m_.frame.begin() + static_cast<std::ptrdiff_t>(rel));
+    };
+    // solves with the relations frozen at `guess`, then evaluates them afresh: consistent if equal
+    auto attempt = [&](const std::vector<double>& guess, std::vector<double>& fresh) {
+        set_relations(guess);
+        const bool ok = newton(t, y, yp);
+        m_.set_flags(true, false);
+        m_.run_residual(t, y, yp, residual_.data());
+        fresh = relations();
+        return ok;
+    };
+    std::vector<std::vector<double>> seen;
+    std::vector<double> guess = relations(), fresh;
+    for (int round = 0; round < kMaxRelationRounds; ++round) {
+        if (!attempt(guess, fresh)) break;
+        if (fresh == guess) return true;
+        seen.push_back(guess);
+        if (std::find(seen.begin(), seen.end(), fresh) != seen.end()) {
+            // a cycle: try the combinations of the relations (0/1) that differ along it
+            std::vector<std::size_t> cycling;
+            for (std::size_t k = 0; k < nrel; ++k) {
+                bool differs = false, boolean = true;
+                for (const auto& r : seen) {
+                    differs = differs || r[k] != fresh[k];
+                    boolean = boolean && (r[k] == 0 || r[k] == 1);
+                }
+                if (differs && boolean) cycling.push_back(k);
+            }
+            if (cycling.empty() || cycling.size() > kMaxCyclingRelations) break;
+            std::vector<std::uint32_t> masks(std::size_t{1} << cycling.size());
+            for (std::uint32_t c = 0; c < masks.size(); ++c) masks[c] = c;
+            std::stable_sort(masks.begin(), masks.end(), [](std::uint32_t a, std::uint32_t b) {
+                return std::popcount(a) < std::popcount(b);
+            });
+            const std::vector<double> base = fresh;
+            for (std::uint32_t mask : masks) {
+                guess = base;
+                for (std::size_t b = 0; b < cycling.size(); ++b) guess[cycling[b]] = (mask >> b) & 1U;
+                std::copy(y0.begin(), y0.end(), y);
+                std::copy(yp0.begin(), yp0.end(), yp);
+                if (attempt(guess, fresh) && fresh == guess) return true;
+            }
+            break;
+        }
+        guess = fresh;
+    }
+    // no consistent solution found: leave y, y' as they were
+    std::copy(y0.begin(), y0.end(), y);
+    std::copy(yp0.begin(), yp0.end(), yp);
+    m_.set_flags(true, false);
+    m_.run_residual(t, y, yp, residual_.data());
+    return false;
 }
 
 }  // namespace lbrm::solve

@@ -2,6 +2,18 @@
 // re-evaluated and frozen, when-branches fire on the rising edge of their condition (the first
 // firing branch of a clause wins), their assignments and reinits applied, terminate() noted;
 // repeated until no discrete value changes.
+//
+// When y holds algebraic tearing variables (a torn loop through discrete equations, as in MSL's
+// friction elements: `sa` with `startForward = pre(mode) == Stuck and sa > tau0_max`), every
+// iteration first solves the mixed system with pre() fixed: the rows of the Residual blocks torn
+// to algebraic components of y, for their tearing variables (those components and the state
+// derivatives among them; the states and the other y' stay as IDA has them, so that the
+// relations see what IDA's zero crossings see), by Newton with the relations frozen, then the
+// relations evaluated afresh; until they agree with the solution.
+// Without it the discrete equations would see the tearing variables' values from before the
+// event (a sliding acceleration read as a sticking torque: a false breakaway). Where the
+// relations cycle, the combinations of the cycling ones are tried, fewest true first (for
+// friction: sticking before sliding), and the first consistent one is taken.
 #pragma once
 
 #include "runtime/solve/loaded_model.hpp"
@@ -40,11 +52,23 @@ public:
 
 private:
     bool discrete_changed() const;
+    /// Solves the mixed system at t (see above); false if Newton fails (y, y' then as before).
+    bool solve_mixed(double t, double* y, double* yp);
+    /// Newton on the mixed systems' rows for their unknowns, with the relations frozen.
+    bool newton(double t, double* y, double* yp);
     void check_terminations(std::size_t branch, EventOutcome& out);
 
     LoadedModel& m_;
     std::vector<std::int32_t> discrete_;  ///< symbols that change only at events
     std::vector<double> conditions_, previous_, reinit_, residual_, relations_before_;
+    bool has_algebraic_ = false;  ///< y holds algebraic tearing variables
+    std::vector<double> matrix_, step_, f_shifted_;
+    struct Unknown {
+        std::int32_t component;
+        bool derivative;  ///< y'[component] rather than y[component]
+    };
+    std::vector<Unknown> unknowns_;  ///< of the mixed systems' Newton
+    std::vector<std::int32_t> rows_, pivot_;  ///< their rows of F
     /// when-branch indices by clause, in branch order
     std::vector<std::vector<std::size_t>> clauses_;
 };

@@ -15,6 +15,17 @@ add_test(NAME robot.chain_gen3
 set_tests_properties(robot.chain_iiwa14 robot.chain_gen3 PROPERTIES LABELS robot
                      FIXTURES_SETUP robot_chains TIMEOUT 60)
 
+# MSL 4.1's RobotR3 OneAxis and FullRobot in lbr (examples/robotr3) against Dymola's reference
+# results: the states counted as Dymola's, every signal of comparisonSignals.txt in csv-compare's
+# 2e-3 tube (robotr3_compare.py).
+set(msl_results ${PROJECT_SOURCE_DIR}/../shared/reference/msl/results)
+add_test(NAME robot.robotr3_oneaxis
+         COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/robotr3_compare.py
+                 --lbrm $<TARGET_FILE:lbrm> --model ${PROJECT_SOURCE_DIR}/examples/robotr3/OneAxis.lbr
+                 --lib ${PROJECT_SOURCE_DIR}/examples/robotr3 --reference ${msl_results}/OneAxis
+                 --states 7 --output-interval 0.00032 --workdir ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(robot.robotr3_oneaxis PROPERTIES LABELS robot TIMEOUT 300)
+
 # Optional: without KDL the cross-checks are left out; lbrm itself never needs it.
 find_package(orocos_kdl CONFIG QUIET)
 if(NOT orocos_kdl_FOUND)
