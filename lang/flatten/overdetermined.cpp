@@ -32,6 +32,7 @@
 
 #include <algorithm>
 #include <deque>
+#include <functional>
 #include <numeric>
 
 namespace lbrm::flatten {
@@ -318,6 +319,20 @@ void Flattener::build_connection_graph() {
         node_id(e->a, e->span);
         node_id(e->b, e->span);
     }
+    // the overdetermined instances of the class's own public connectors are nodes even when no
+    // statement names them (a sensor's frame): alone, each is a tree without a root (4.7)
+    std::function<void(const Instance*)> interface_nodes = [&](const Instance* n) {
+        if (!n->enabled) return;
+        if (n->kind != InstKind::Array && is_overdetermined(n->cls)) {
+            node_id(n, syntax::Span{});
+            return;
+        }
+        if (n->kind == InstKind::Scalar) return;
+        for (const auto& ch : n->children) interface_nodes(ch.get());
+    };
+    for (const auto& ch : root->children)
+        if (ch->in_connector && ch->visibility == ast::Visibility::Public && !ch->is_outer)
+            interface_nodes(ch.get());
     if (nodes.empty()) return;
 
     NodeDsu tree_dsu(nodes.size());
