@@ -49,3 +49,16 @@ add_test(NAME bench.robot_dynamics_peer_check
                  ${CMAKE_BINARY_DIR}/tests/robot/gen3.chain)
 set_tests_properties(bench.robot_dynamics_peer_check PROPERTIES LABELS bench TIMEOUT 60
                      FIXTURES_REQUIRED robot_chains)
+
+# The 7-DOF LBR 3 example (examples/lbr3/Lbr3Symmetric.lbr: motors, elastic gears, controllers):
+# real-time factor of `lbrm run`, and its residual evaluation against the hand-coded RNEA of the
+# same arm (lbr3_rtf.py; lbr3_rtf_bench compiled with -O2 like the peers). The smoke case checks
+# correctness only: the arm's joint torques at rest equal the peer's gravity torques.
+add_executable(lbr3_rtf_bench lbr3_rtf_bench.cpp robot_dynamics_peer_algorithms.cpp)
+target_include_directories(lbr3_rtf_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/robot)
+target_link_libraries(lbr3_rtf_bench PRIVATE lbrm_cli Eigen3::Eigen)
+set_source_files_properties(lbr3_rtf_bench.cpp PROPERTIES COMPILE_OPTIONS "-O2")
+add_test(NAME bench.lbr3_rtf_smoke
+         COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lbr3_rtf.py --lbrm $<TARGET_FILE:lbrm>
+                 --bench $<TARGET_FILE:lbr3_rtf_bench> --smoke)
+set_tests_properties(bench.lbr3_rtf_smoke PROPERTIES LABELS bench TIMEOUT 300)
