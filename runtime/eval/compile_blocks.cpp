@@ -4,6 +4,10 @@
 
 #include <fmt/format.h>
 
+#include <functional>
+#include <unordered_map>
+#include <unordered_set>
+
 namespace lbrm::eval::detail {
 
 using symbolic::Kind;
@@ -25,6 +29,53 @@ void Compiler::assignments(const std::vector<dae::Assignment>& inner) {
     for (const dae::Assignment& a : inner) {
         set_span(equation_span(dae_, a.equation, in_init_));
         value_into(a.value, a.symbol);
+    }
+}
+
+void Compiler::hoist_loop_invariants(const dae::Block& b) {
+    // variant: the tearing variables and what the loop computes from them
+    std::unordered_set<std::int32_t> variant(b.tearing.begin(), b.tearing.end());
+    std::unordered_map<NodeId, bool> depends_memo;
+    std::function<bool(NodeId)> depends = [&](NodeId n) -> bool {
+        const symbolic::Node& node = dag_.node(n);
+        switch (node.kind) {
+        case Kind::Const: case Kind::Time: return false;
+        case Kind::Symbol: return variant.count(node.symbol) != 0;
+        default: break;
+        }
+        if (auto it = depends_memo.find(n); it != depends_memo.end()) return it->second;
+        bool d = false;
+        for (NodeId c : dag_.children(n)) d = d || depends(c);
+        depends_memo.emplace(n, d);
+        return d;
+    };
+    std::function<void(NodeId)> hoist = [&](NodeId n) {
+        const symbolic::Node& node = dag_.node(n);
+        if (node.kind == Kind::Const || node.kind == Kind::Symbol || node.kind == Kind::Time) return;
+        if (!depends(n)) {
+            value(n);
+            return;
+        }
+        if (node.kind == Kind::Event) return;  // noEvent(...) and others: computed in their context
+        const auto children = dag_.children(n);
+        if (node.kind == Kind::If) {  // a branch runs only when taken
+            if (!children.empty()) hoist(children[0]);
+            return;
+        }
+        for (NodeId c : children) hoist(c);
+    };
+    for (const dae::Assignment& a : b.inner) {
+        set_span(equation_span(dae_, a.equation, in_init_));
+        if (depends(a.value)) {
+            variant.insert(a.symbol);
+            hoist(a.value);
+        } else {
+            value_into(a.value, a.symbol);
+        }
+    }
+    for (std::size_t i = 0; i < b.residuals.size(); ++i) {
+        set_span(equation_span(dae_, b.residual_equations[i], in_init_));
+        hoist(b.residuals[i]);
     }
 }
 
@@ -58,6 +109,8 @@ void Compiler::block(const dae::Block& b, std::int32_t block_index, std::int32_t
                 else emit(Op::Copy, first + i, r);
             }
         };
+        // the saved y' above are read before anything here writes the tearing slots
+        if (b.matrix.empty()) hoist_loop_invariants(b);
         {
             const std::size_t mark = scope_begin();  // values at z = 0 are provisional
             for (std::int32_t z : b.tearing) emit(Op::Copy, z, constant(0));
@@ -82,11 +135,37 @@ void Compiler::block(const dae::Block& b, std::int32_t block_index, std::int32_t
                 scope_end(mark);
             }
         }
+        // An assembled matrix carries the cancellation of r(e_j) - r(0) (large forces, small
+        // inertias): one step of iterative refinement, A dz = -r(z) with a copy of A, brings the
+        // solution to the accuracy of the residuals (a 7-joint arm's accelerations were off by
+        // 1e-9 relative, enough to spoil finite-difference Jacobians).
+        LinearSystem refine;
+        if (b.matrix.empty()) {
+            refine = ls;
+            refine.matrix = scratch(n * n);
+            refine.rhs = scratch(n);
+            for (std::int32_t k = 0; k < n * n; ++k) emit(Op::Copy, refine.matrix + k, ls.matrix + k);
+        }
         const auto index = static_cast<std::int32_t>(program_->linear_systems.size());
         program_->linear_systems.push_back(ls);
         emit(Op::LinearSolve, 0, index);
         for (std::int32_t j = 0; j < n; ++j)
             emit(Op::Copy, b.tearing[static_cast<std::size_t>(j)], ls.rhs + j);
+        if (b.matrix.empty()) {
+            {
+                const std::size_t mark = scope_begin();
+                assignments(b.inner);
+                residuals_into(refine.rhs, true);
+                scope_end(mark);
+            }
+            const auto second = static_cast<std::int32_t>(program_->linear_systems.size());
+            program_->linear_systems.push_back(refine);
+            emit(Op::LinearSolve, 0, second);
+            for (std::int32_t j = 0; j < n; ++j) {
+                const std::int32_t z = b.tearing[static_cast<std::size_t>(j)];
+                emit(Op::Add, z, z, refine.rhs + j);
+            }
+        }
         assignments(b.inner);
         if (!in_init_)
             for (const auto& [j, saved] : given) {
@@ -135,7 +214,11 @@ void Compiler::compile_jacobian() {
     Program& p = model_.jacobian;
     begin(p, "jacobian");
     for (std::size_t k = 0; k < dae_.jacobian.size(); ++k) {
-        const dae::Dae::JacobianEntry& e = dae_.jacobian[k];
+        // the parts of numeric entries that finite differences give are left out (the runtime
+        // adds them)
+        dae::Dae::JacobianEntry e = dae_.jacobian[k];
+        if (e.numeric_y) e.d_y = symbolic::kNoNode;
+        if (e.numeric_yp) e.d_yp = symbolic::kNoNode;
         const auto out = static_cast<std::int32_t>(k);
         if (e.d_y != symbolic::kNoNode && e.d_yp != symbolic::kNoNode) {
             const std::int32_t dy = value(e.d_y), dyp = value(e.d_yp);

@@ -84,6 +84,9 @@ public:
 
     // --- blocks (compile_blocks.cpp) ---------------------------------------------------------
     void assignments(const std::vector<dae::Assignment>& inner);
+    /// Computes, once, what a linear loop's n + 1 evaluations share: the assignments and the
+    /// subexpressions that do not depend on its tearing variables (not inside if-branches).
+    void hoist_loop_invariants(const dae::Block& b);
     /// Explicit/Linear/Residual block; Residual residuals go to out[next_out], next_out += n.
     void block(const dae::Block& b, std::int32_t block_index, std::int32_t& next_out);
 
