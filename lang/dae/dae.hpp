@@ -102,14 +102,16 @@ struct Dae {
     /// Sparsity of dF/dy and dF/dy' over F rows x IDA components (y = states then algebraic
     /// components), with the symbolic entries (total derivatives through the blocks' assignments;
     /// kNoNode where an entry is structurally zero for that part).
-    /// `numeric`: the entry depends on the row through the solution of a Linear block (or a
-    /// function without derivative), which has no symbolic form here; d_y/d_yp then hold only
-    /// the part that does not, and the runtime approximates the entry (a finite difference).
+    /// `numeric_y` / `numeric_yp`: the y (y') part of the entry depends on the column through
+    /// the solution of a Linear block (or a function without derivative), which has no symbolic
+    /// form here; the runtime approximates that part by a finite difference of the whole
+    /// residual, and d_y (d_yp) is then not used. `numeric` is either.
     struct JacobianEntry {
         std::int32_t row = 0, column = 0;
         NodeId d_y = symbolic::kNoNode;
         NodeId d_yp = symbolic::kNoNode;
         bool numeric = false;
+        bool numeric_y = false, numeric_yp = false;
     };
     std::vector<JacobianEntry> jacobian;
     InitProblem init;

@@ -193,6 +193,8 @@ void merge_columns(std::vector<Dae::JacobianEntry>& entries) {
             if (entries[i].d_y != symbolic::kNoNode) e.d_y = entries[i].d_y;
             if (entries[i].d_yp != symbolic::kNoNode) e.d_yp = entries[i].d_yp;
             e.numeric = e.numeric || entries[i].numeric;
+            e.numeric_y = e.numeric_y || entries[i].numeric_y;
+            e.numeric_yp = e.numeric_yp || entries[i].numeric_yp;
         } else {
             entries[kept++] = entries[i];
         }
@@ -235,7 +237,7 @@ void build_jacobian(Dae& dae, ReductionRules& rules) {
                 }
                 for (std::int32_t seed : numeric)
                     entries.push_back({row, seed < n_y ? seed : seed - n_y, symbolic::kNoNode,
-                                       symbolic::kNoNode, true});
+                                       symbolic::kNoNode, true, seed < n_y, seed >= n_y});
                 entries.push_back({row, column - n_y, symbolic::kNoNode, dae.system.dag.one(), false});
                 merge_columns(entries);
                 dae.jacobian.insert(dae.jacobian.end(), entries.begin(), entries.end());
@@ -254,7 +256,7 @@ void build_jacobian(Dae& dae, ReductionRules& rules) {
                 }
                 for (std::int32_t seed : numeric)
                     entries.push_back({row, seed < n_y ? seed : seed - n_y, symbolic::kNoNode,
-                                       symbolic::kNoNode, true});
+                                       symbolic::kNoNode, true, seed < n_y, seed >= n_y});
                 merge_columns(entries);
                 dae.jacobian.insert(dae.jacobian.end(), entries.begin(), entries.end());
                 ++row;

@@ -17,15 +17,17 @@ JacobianFill::JacobianFill(LoadedModel& m) : m_(m) {
     values_.assign(entries.size(), 0.0);
     f0_.assign(n, 0.0);
     f1_.assign(n, 0.0);
-    std::map<std::int32_t, std::vector<std::int32_t>> numeric;
+    std::map<std::int32_t, std::pair<std::vector<std::int32_t>, std::vector<std::int32_t>>> numeric;
     std::map<std::pair<std::int32_t, std::int32_t>, std::size_t> positions;  // (col, row)
     for (std::size_t e = 0; e < entries.size(); ++e) {
-        if (entries[e].numeric) numeric[entries[e].column].push_back(static_cast<std::int32_t>(e));
+        if (entries[e].numeric_y) numeric[entries[e].column].first.push_back(static_cast<std::int32_t>(e));
+        if (entries[e].numeric_yp) numeric[entries[e].column].second.push_back(static_cast<std::int32_t>(e));
         positions.emplace(std::make_pair(entries[e].column, entries[e].row), 0);
     }
-    for (auto& [col, list] : numeric) {
+    for (auto& [col, lists] : numeric) {
         numeric_columns_.push_back(col);
-        numeric_entries_.push_back(std::move(list));
+        numeric_y_entries_.push_back(std::move(lists.first));
+        numeric_yp_entries_.push_back(std::move(lists.second));
     }
     col_start_.assign(n + 1, 0);
     std::size_t k = 0;
@@ -51,20 +53,23 @@ bool JacobianFill::evaluate(double t, double* y, double* yp, double cj) {
         // y and y' are perturbed one at a time: a joint perturbation (h, cj h) would move y' by
         // cj h, far outside the linear range when cj is large (small steps) and F is nonlinear
         // in y' (centripetal terms).
-        const double h = 1.5e-8 * std::max(std::abs(y0), 1.0);
-        y[j] = y0 + h;
-        m_.run_residual(t, y, yp, f1_.data());
-        y[j] = y0;
-        for (std::int32_t e : numeric_entries_[c]) {
-            const auto row = static_cast<std::size_t>(m_.dae.jacobian[static_cast<std::size_t>(e)].row);
-            values_[static_cast<std::size_t>(e)] = (f1_[row] - f0_[row]) / h;
+        // the program left these parts out: add them
+        if (!numeric_y_entries_[c].empty()) {
+            const double h = 1.5e-8 * std::max(std::abs(y0), 1.0);
+            y[j] = y0 + h;
+            m_.run_residual(t, y, yp, f1_.data());
+            y[j] = y0;
+            for (std::int32_t e : numeric_y_entries_[c]) {
+                const auto row = static_cast<std::size_t>(m_.dae.jacobian[static_cast<std::size_t>(e)].row);
+                values_[static_cast<std::size_t>(e)] += (f1_[row] - f0_[row]) / h;
+            }
         }
-        if (!state) continue;
+        if (!state || numeric_yp_entries_[c].empty()) continue;
         const double hp = 1.5e-8 * std::max(std::abs(yp0), 1.0);
         yp[j] = yp0 + hp;
         m_.run_residual(t, y, yp, f1_.data());
         yp[j] = yp0;
-        for (std::int32_t e : numeric_entries_[c]) {
+        for (std::int32_t e : numeric_yp_entries_[c]) {
             const auto row = static_cast<std::size_t>(m_.dae.jacobian[static_cast<std::size_t>(e)].row);
             values_[static_cast<std::size_t>(e)] += cj * (f1_[row] - f0_[row]) / hp;
         }

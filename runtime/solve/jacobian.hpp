@@ -45,8 +45,9 @@ private:
     bool check_ = false;
     std::vector<double> values_, f0_, f1_;
     std::vector<std::int32_t> numeric_columns_;
-    /// per numeric column (parallel to numeric_columns_): its numeric entries
-    std::vector<std::vector<std::int32_t>> numeric_entries_;
+    /// per numeric column (parallel to numeric_columns_): its entries whose y part, and those
+    /// whose y' part, are finite differences (a column without the latter is not perturbed in y')
+    std::vector<std::vector<std::int32_t>> numeric_y_entries_, numeric_yp_entries_;
     std::vector<std::int64_t> col_start_;  // CSC
     std::vector<std::int32_t> col_rows_;
     std::vector<std::size_t> position_;    // entry -> index into col_rows_
