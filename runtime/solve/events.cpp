@@ -77,6 +77,21 @@ EventHandler::EventHandler(LoadedModel& m) : m_(m) {
     reinit_.assign(reinits, 0.0);
     residual_.assign(std::max<std::size_t>(m.size(), 1), 0.0);
     relations_before_.assign(static_cast<std::size_t>(m.layout.relations), 0.0);
+    g_.assign(static_cast<std::size_t>(std::max(m.layout.relations, 1)), 0.0);
+    for (symbolic::NodeId z : m.dae.zero_crossings) {
+        const symbolic::Node& node = m.dae.system.dag.node(z);
+        std::int8_t sense = 0;
+        if (node.kind == symbolic::Kind::Compare) {
+            switch (static_cast<symbolic::Cmp>(node.op)) {
+            case symbolic::Cmp::Gt: sense = 1; break;
+            case symbolic::Cmp::Ge: sense = 2; break;
+            case symbolic::Cmp::Lt: sense = -1; break;
+            case symbolic::Cmp::Le: sense = -2; break;
+            default: break;
+            }
+        }
+        sense_.push_back(sense);
+    }
     // the unknowns and rows of the mixed systems: the Residual blocks torn to an algebraic
     // component, with their other tearing variables (state derivatives, in y'); the states and
     // every other y' stay as IDA has them, so the relations see what IDA's zero crossings see
@@ -170,7 +185,7 @@ EventOutcome EventHandler::iterate(double t, double* y, double* yp, std::int32_t
         }
         ++out.iterations;
         m_.copy_symbols_to_pre();
-        if (has_algebraic_) solve_mixed(t, y, yp);
+        out.mixed_solved = has_algebraic_ && solve_mixed(t, y, yp);
         m_.set_flags(true, false);
         m_.run_residual(t, y, yp, residual_.data());
         m_.when_conditions->run(m_.frame.data(), nullptr, nullptr, conditions_.data());
@@ -200,6 +215,7 @@ EventOutcome EventHandler::iterate(double t, double* y, double* yp, std::int32_t
         }
         if (!fired) break;
     }
+    if (out.reinit) out.mixed_solved = false;
     m_.set_flags(false, false);
     for (std::size_t k = 0; k < relations_before_.size(); ++k)
         if (m_.frame[rel + k] != relations_before_[k]) out.changed = true;
@@ -271,6 +287,19 @@ bool EventHandler::solve_mixed(double t, double* y, double* yp) {
         m_.set_flags(true, false);
         m_.run_residual(t, y, yp, residual_.data());
         fresh = relations();
+        // a relation in an if-branch not taken keeps its slot (the guess): its value from the
+        // sign of its function instead, which the zero-crossing program computes for all
+        m_.zero_crossings->run(m_.frame.data(), nullptr, nullptr, g_.data());
+        for (std::size_t k = 0; k < nrel && k < sense_.size(); ++k) {
+            const double g = g_[k];
+            switch (sense_[k]) {
+            case 1: fresh[k] = g > 0; break;
+            case 2: fresh[k] = g >= 0; break;
+            case -1: fresh[k] = g < 0; break;
+            case -2: fresh[k] = g <= 0; break;
+            default: break;
+            }
+        }
         return ok;
     };
     std::vector<std::vector<double>> seen;

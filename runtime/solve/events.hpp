@@ -31,6 +31,7 @@ struct EventOutcome {
     bool changed = false;     ///< a discrete value, relation or reinit changed: restart IDA
     bool reinit = false;      ///< a reinit wrote into y (y jumps: IDA must restart)
     bool terminated = false;
+    bool mixed_solved = false;  ///< the last iteration solved the mixed systems (no IDACalcIC if F = 0 then)
     std::string message;      ///< terminate()'s message, or the failure
     std::int32_t iterations = 0;
 };
@@ -62,7 +63,8 @@ private:
     std::vector<std::int32_t> discrete_;  ///< symbols that change only at events
     std::vector<double> conditions_, previous_, reinit_, residual_, relations_before_;
     bool has_algebraic_ = false;  ///< y holds algebraic tearing variables
-    std::vector<double> matrix_, step_, f_shifted_;
+    std::vector<double> matrix_, step_, f_shifted_, g_;
+    std::vector<std::int8_t> sense_;  ///< by relation: 1 >, 2 >=, -1 <, -2 <=, 0 not a comparison
     struct Unknown {
         std::int32_t component;
         bool derivative;  ///< y'[component] rather than y[component]

@@ -154,6 +154,8 @@ private:
     /// The earliest time in the last step at which relation_left_zero holds (bisection on IDA's
     /// interpolation; y, y' of IDA are set there); usually just after the step's start.
     double locate_left_zero(double t);
+    /// Whether every row of F is zero (to 1e-10) at (t, y, y'): no IDACalcIC needed after an event.
+    bool consistent(double t, const double* y, const double* yp);
     bool emit_outputs_until(double t, bool inclusive);
 
     const dae::Dae& dae_;
@@ -283,6 +285,10 @@ double Run::past_root(double t) {
     if (roots_found_.empty() || missed_crossing_) return t;
     IDAGetRootInfo(ida_->mem(), roots_found_.data());
     double te = t, h = 4 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t));
+    // never past the end of IDA's step: beyond it the interpolation extrapolates (a root whose
+    // function stays at rounding noise, a stuck bearing's speed, pushed te to t + 4^30 eps = 256)
+    double tn = t;
+    IDAGetCurrentTime(ida_->mem(), &tn);
     for (int attempt = 0; attempt < 30; ++attempt, h *= 4) {
         m_->zero_crossings->run(m_->frame.data(), nullptr, nullptr, g_.data());
         bool flipped = true;
@@ -290,13 +296,20 @@ double Run::past_root(double t) {
             if (roots_found_[k] != 0 && !(g_[k] * roots_found_[k] > 0)) flipped = false;
         if (flipped) return te;
         double trial = t + h;
-        if (!ida_->interpolate(trial)) break;
+        if (trial > tn || !ida_->interpolate(trial)) break;
         te = trial;
         std::copy_n(ida_->interpolated_y(), ida_->size(), ida_->y());
         std::copy_n(ida_->interpolated_yp(), ida_->size(), ida_->yp());
         evaluate_at(te, ida_->y(), ida_->yp());
     }
     return te;
+}
+
+bool Run::consistent(double t, const double* y, const double* yp) {
+    m_->run_residual(t, y, yp, f_.data());
+    for (std::int64_t i = 0; i < ida_->size(); ++i)
+        if (!(std::abs(f_[static_cast<std::size_t>(i)]) <= 1e-10)) return false;
+    return true;
 }
 
 bool Run::handle_event(double t, bool state_event, SimulationStatus& stop) {
@@ -361,7 +374,10 @@ bool Run::handle_event(double t, bool state_event, SimulationStatus& stop) {
         }
         if (continued) {
             ++result_.stats.continued_events;
-        } else if (explicit_yp) {
+        } else if (explicit_yp || (outcome.mixed_solved && consistent(te, y, yp))) {
+            // y' explicit, or F = 0 already holds with the mixed systems solved: IDACalcIC would
+            // only move y' within its tolerance, enough to flip a relation on a quantity near zero
+            // (the speed of a bearing just broken away) against the value the iteration froze
             if (h > 0) IDASetInitStep(ida_->mem(), h);
         } else if (m_->size() > 0) {
             double tout1 = te + (h > 0 ? h : 1e-6 * std::max(1.0, options_.stop_time - options_.start_time));
@@ -374,6 +390,19 @@ bool Run::handle_event(double t, bool state_event, SimulationStatus& stop) {
             if (ida_->restart(te, message) && h > 0) IDASetInitStep(ida_->mem(), h);
         }
         evaluate_at(te, y, yp);
+    } else if (state_event) {
+        // nothing changed: IDA restarts all the same (y, y' may have moved past the root, and
+        // going on would find it again at its old place; a function that stays at
+        // zero (a stuck bearing's speed) would fail IDA's root check ("root found at and very
+        // near t"), which a restart deactivates
+        const double h = std::abs(ida_->last_step());
+        std::string message;
+        if (!ida_->restart(te, message)) {
+            result_.message = message;
+            diags_.error("N002", syntax::Span{}, message);
+            return false;
+        }
+        if (h > 0) IDASetInitStep(ida_->mem(), h);
     }
     events_->record_conditions();
     note_zero_relations();

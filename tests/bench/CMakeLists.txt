@@ -62,3 +62,9 @@ add_test(NAME bench.lbr3_rtf_smoke
          COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lbr3_rtf.py --lbrm $<TARGET_FILE:lbrm>
                  --bench $<TARGET_FILE:lbr3_rtf_bench> --smoke)
 set_tests_properties(bench.lbr3_rtf_smoke PROPERTIES LABELS bench TIMEOUT 300)
+
+# MSL's RobotR3.FullRobot (examples/robotr3) beside Dymola's logged integration time
+# (fullrobot_bench.py); the smoke run checks states, end time, steps and the final joint angles.
+add_test(NAME bench.fullrobot_smoke
+         COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fullrobot_bench.py --lbrm $<TARGET_FILE:lbrm> --smoke)
+set_tests_properties(bench.fullrobot_smoke PROPERTIES LABELS bench TIMEOUT 300)

@@ -24,7 +24,12 @@ add_test(NAME robot.robotr3_oneaxis
                  --lbrm $<TARGET_FILE:lbrm> --model ${PROJECT_SOURCE_DIR}/examples/robotr3/OneAxis.lbr
                  --lib ${PROJECT_SOURCE_DIR}/examples/robotr3 --reference ${msl_results}/OneAxis
                  --states 7 --output-interval 0.00032 --workdir ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(robot.robotr3_oneaxis PROPERTIES LABELS robot TIMEOUT 300)
+add_test(NAME robot.robotr3_fullrobot
+         COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/robotr3_compare.py
+                 --lbrm $<TARGET_FILE:lbrm> --model ${PROJECT_SOURCE_DIR}/examples/robotr3/FullRobot.lbr
+                 --lib ${PROJECT_SOURCE_DIR}/examples/robotr3 --reference ${msl_results}/FullRobot
+                 --states 36 --output-interval 0.0004 --workdir ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(robot.robotr3_oneaxis robot.robotr3_fullrobot PROPERTIES LABELS robot TIMEOUT 300)
 
 # Optional: without KDL the cross-checks are left out; lbrm itself never needs it.
 find_package(orocos_kdl CONFIG QUIET)
