@@ -94,11 +94,11 @@ TEST_CASE("the main example checks with the counts worked out by hand") {
     std::string text = out.str();
     // per axis: 44 unknowns (reference 1, gain 2, feedback 3, PI 3, torque 4 with phi_support,
     // motor 7, sensor 3, gear 7 with phi_support, elasticity 7, link 7); states: motor and link
-    // phi and w, PI x, elasticity phi_rel, the sensor's flange.phi; parameters: 5 at the top, 17
-    // in axis 1 and 18 in axis 2 (the PI's initType, x_start, y_start; useSupport of torque and
-    // gear; the ramp's duration in axis 2)
+    // phi and w, PI x, elasticity phi_rel, the sensor's flange.phi; parameters: 5 at the top, 19
+    // in axis 1 and 20 in axis 2 (the PI's initType, x_start, y_start; useSupport of torque and
+    // gear; the elasticity's stateSelect and phi_nominal; the ramp's duration in axis 2)
     CHECK(count_of(text, "unknowns") == 88);
     CHECK(count_of(text, "equations") == 88);
     CHECK(count_of(text, "states") == 14);
-    CHECK(count_of(text, "parameters") == 40);
+    CHECK(count_of(text, "parameters") == 44);
 }
