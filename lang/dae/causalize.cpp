@@ -289,12 +289,17 @@ private:
         };
         bool failed = false;
         std::vector<std::int32_t> oversized;
-        for (const Assignment& a : block.inner)
-            if (!rules_.is_discrete(a.symbol))  // piecewise constant: derivative 0
-                d[a.symbol] = chain_rule(sys_.dag, rules_, a.value, lookup, failed, oversized);
+        // (the first oversized entry decides: the matrix will not be written out, so the rest
+        // of the chain rule, quadratic in a long chain, is not worked out; a 7-joint arm's
+        // translation spent 96 % of its time here)
+        for (const Assignment& a : block.inner) {
+            if (rules_.is_discrete(a.symbol)) continue;  // piecewise constant: derivative 0
+            d[a.symbol] = chain_rule(sys_.dag, rules_, a.value, lookup, failed, oversized);
+            if (!oversized.empty() || failed) break;
+        }
         const std::size_t n = block.tearing.size();
         std::vector<NodeId> matrix(n * n, sys_.dag.zero());
-        for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t i = 0; i < n && oversized.empty() && !failed; ++i)
             for (const auto& [j, entry] :
                  chain_rule(sys_.dag, rules_, block.residuals[i], lookup, failed, oversized))
                 matrix[i * n + static_cast<std::size_t>(j)] = entry;
