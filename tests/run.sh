@@ -15,7 +15,10 @@ start=$SECONDS
 # a compiler cache where one is installed (.ci/run installs it: CI runs on one machine, so the
 # objects of the last run are reused; a fresh machine just fills it)
 launcher=()
-if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+if command -v ccache >/dev/null; then
+    launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+    export CCACHE_BASEDIR="$root"  # paths relative to the clone: clones elsewhere share objects
+fi
 failed=()
 summary=()
 

@@ -14,7 +14,11 @@ build=${LBRM_FUZZ_BUILD:-$root/build/fuzz}
 shared=${LBRM_SHARED_DIR:-$root/../shared}
 
 launcher=
-if command -v ccache >/dev/null; then launcher=-DCMAKE_CXX_COMPILER_LAUNCHER=ccache; fi
+if command -v ccache >/dev/null; then
+    launcher=-DCMAKE_CXX_COMPILER_LAUNCHER=ccache
+    CCACHE_BASEDIR=$root
+    export CCACHE_BASEDIR
+fi
 # shellcheck disable=SC2086 # an empty launcher is no argument
 CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$build" -DLBRM_FUZZ=ON -DLBRM_TESTS=ON \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo $launcher >"$build.configure.log" 2>&1 ||
