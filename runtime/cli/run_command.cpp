@@ -143,6 +143,8 @@ int run_run(const ParsedOptions& options, CommandContext& ctx) {
                            "restarting the integrator)\n",
                            st.state_events, st.time_events, st.event_iterations,
                            st.continued_events);
+    if (st.noise_crossings > 0)
+        ctx.out << fmt::format("  crossings ignored:    {} (within rounding noise of zero)\n", st.noise_crossings);
     if (!st.backend.empty()) ctx.out << fmt::format("  programs run on:      {}\n", st.backend);
     ctx.out << fmt::format("  translation time:     {:.3f} s\n", translation_seconds);
     ctx.out << fmt::format("  simulation time:      {:.3f} s (initialization {:.3f} s)\n",

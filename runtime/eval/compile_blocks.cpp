@@ -244,6 +244,8 @@ void Compiler::compile_jacobian() {
 void Compiler::compile_zero_crossings() {
     Program& p = model_.zero_crossings;
     begin(p, "zero_crossings");
+    // Layout::relation_band: right after the relations (compile_slots.cpp)
+    relation_band_ = relation_ + static_cast<std::int32_t>(dae_.zero_crossings.size());
     for (std::size_t k = 0; k < dae_.zero_crossings.size(); ++k) {
         const NodeId z = dae_.zero_crossings[k];
         const symbolic::Node& node = dag_.node(z);
@@ -251,7 +253,22 @@ void Compiler::compile_zero_crossings() {
         const auto out = static_cast<std::int32_t>(k);
         if (node.kind == Kind::Compare) {
             const std::int32_t a = value(ch[0]), b = value(ch[1]);
-            emit(Op::Sub, new_temp(), a, b);
+            const std::int32_t g = new_temp();
+            emit(Op::Sub, g, a, b);
+            const auto cmp = static_cast<symbolic::Cmp>(node.op);
+            const bool greater = cmp == symbolic::Cmp::Gt || cmp == symbolic::Cmp::Ge;
+            if (!greater && cmp != symbolic::Cmp::Lt && cmp != symbolic::Cmp::Le) {
+                emit(Op::StoreOut, out, g);
+                continue;
+            }
+            // g + band * side * kRelationBand, side = +1 where g must stay positive (the
+            // relation holds and is `>`, or fails and is `<`): 2 frozen - 1, negated for `<`.
+            // band is 0 unless the simulator set it (Layout::relation_band).
+            const std::int32_t frozen = relation_ + static_cast<std::int32_t>(k);
+            const std::int32_t side = new_temp(), banded = new_temp();
+            emit(Op::MulAdd, side, frozen, constant(greater ? 2.0 : -2.0), constant(greater ? -1.0 : 1.0));
+            emit(Op::Mul, banded, side, relation_band_ + static_cast<std::int32_t>(k));
+            emit(Op::MulAdd, new_temp(), banded, constant(kRelationBand), g);
             emit(Op::StoreOut, out, program_->code.back().dst);
             continue;
         }

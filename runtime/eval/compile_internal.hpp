@@ -109,6 +109,7 @@ public:
     syntax::Span span_;
 
     std::int32_t symbols_ = 0, pre_ = 0, relation_ = 0;
+    std::int32_t relation_band_ = -1;  ///< first slot of Layout::relation_band (after the relations)
     std::vector<std::int32_t> relation_of_node_;  ///< by node: relation index or -1
     std::vector<double> constants_;
     std::unordered_map<std::uint64_t, std::int32_t> constant_index_;  ///< by bit pattern

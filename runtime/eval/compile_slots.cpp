@@ -64,7 +64,10 @@ void Compiler::build_layout() {
     l.pre = pre_;
     l.relation = relation_;
     l.relations = static_cast<std::int32_t>(dae_.zero_crossings.size());
-    l.sample = l.relation + l.relations;
+    // the relations' noise bands after the relations: shared slots (the simulator writes them),
+    // not in the private region a native program may keep to itself
+    l.relation_band = l.relations > 0 ? l.relation + l.relations : -1;
+    l.sample = l.relation + 2 * l.relations;
     l.samples = static_cast<std::int32_t>(model_.samples.size());
     const std::int32_t flags = l.sample + l.samples;
     l.time = flags + static_cast<std::int32_t>(Flag::Time);

@@ -45,10 +45,17 @@
 
 namespace lbrm::eval {
 
+/// Half-width of a banded relation's hysteresis (Layout::relation_band): above the rounding noise
+/// of a stuck speed (1e-36 .. 1e-22), far below anything a model resolves.
+inline constexpr double kRelationBand = 1e-14;
+
 struct Layout {
     std::int32_t symbols = 0;  ///< S
     std::int32_t pre = 0;
     std::int32_t relation = 0, relations = 0;
+    /// per relation: 1 once its crossing function is held kRelationBand off zero on the side of
+    /// its frozen value (set by the simulator for relations that cross zero at rounding noise)
+    std::int32_t relation_band = -1;
     std::int32_t sample = 0, samples = 0;
     std::int32_t time = 0, event_mode = 0, initial = 0, terminal = 0, cj = 0, error = 0;
     std::int32_t constants = 0, temporaries = 0;

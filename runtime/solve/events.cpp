@@ -288,8 +288,16 @@ bool EventHandler::solve_mixed(double t, double* y, double* yp) {
         m_.run_residual(t, y, yp, residual_.data());
         fresh = relations();
         // a relation in an if-branch not taken keeps its slot (the guess): its value from the
-        // sign of its function instead, which the zero-crossing program computes for all
+        // sign of its function instead, which the zero-crossing program computes for all (its
+        // exact sign: the noise bands are IDA's, between events; eval::Layout::relation_band)
+        const bool banded = m_.layout.relation_band >= 0;
+        const auto band = banded ? m_.frame.begin() + m_.layout.relation_band : m_.frame.end();
+        if (banded) {
+            band_saved_.assign(band, band + static_cast<std::ptrdiff_t>(nrel));
+            std::fill(band, band + static_cast<std::ptrdiff_t>(nrel), 0.0);
+        }
         m_.zero_crossings->run(m_.frame.data(), nullptr, nullptr, g_.data());
+        if (banded) std::copy(band_saved_.begin(), band_saved_.end(), band);
         for (std::size_t k = 0; k < nrel && k < sense_.size(); ++k) {
             const double g = g_[k];
             switch (sense_[k]) {

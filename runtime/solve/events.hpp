@@ -64,6 +64,7 @@ private:
     std::vector<double> conditions_, previous_, reinit_, residual_, relations_before_;
     bool has_algebraic_ = false;  ///< y holds algebraic tearing variables
     std::vector<double> matrix_, step_, f_shifted_, g_;
+    std::vector<double> band_saved_;  ///< the relations' noise bands while exact signs are taken
     std::vector<std::int8_t> sense_;  ///< by relation: 1 >, 2 >=, -1 <, -2 <=, 0 not a comparison
     struct Unknown {
         std::int32_t component;

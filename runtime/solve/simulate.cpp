@@ -154,6 +154,14 @@ private:
     /// The earliest time in the last step at which relation_left_zero holds (bisection on IDA's
     /// interpolation; y, y' of IDA are set there); usually just after the step's start.
     double locate_left_zero(double t);
+    /// A root IDA reported where every crossing function is still within kRelationNoise of zero
+    /// at the end of IDA's step: a stuck bearing's speed wandering around 0 at rounding level
+    /// (1e-36 .. 1e-22), which crossed zero thousands of times in MSL's FullRobot (8,000 events,
+    /// Dymola 44). No event then: those relations get a band (Layout::relation_band), their
+    /// function held eval::kRelationBand off zero on the side of their frozen value, so they
+    /// flip only when it really crosses, by more than the band, which IDA then sees.
+    bool noise_root();
+    static constexpr double kRelationNoise = 1e-14;
     /// Whether every row of F is zero (to 1e-10) at (t, y, y'): no IDACalcIC needed after an event.
     bool consistent(double t, const double* y, const double* yp);
     bool emit_outputs_until(double t, bool inclusive);
@@ -243,19 +251,53 @@ bool Run::relation_left_zero() {
     const auto rel = static_cast<std::size_t>(m_->layout.relation);
     for (std::size_t k : zero_relations_) {
         const double g = g_[k];
-        if (g == 0 || !std::isfinite(g)) continue;
+        if (!(std::abs(g) > kRelationNoise) || !std::isfinite(g)) continue;  // still at zero
         const bool fresh = relation_sense_[k] > 0 ? g > 0 : g < 0;
         if (fresh != (m_->frame[rel + k] != 0)) return true;
     }
     return false;
 }
 
+bool Run::noise_root() {
+    if (relation_sense_.empty()) return false;
+    IDAGetRootInfo(ida_->mem(), roots_found_.data());
+    double tn = 0;
+    if (IDAGetCurrentTime(ida_->mem(), &tn) != IDA_SUCCESS || !ida_->interpolate(tn)) return false;
+    evaluate_at(tn, ida_->interpolated_y(), ida_->interpolated_yp());
+    m_->zero_crossings->run(m_->frame.data(), nullptr, nullptr, g_.data());
+    std::vector<std::size_t> found;
+    for (std::size_t k = 0; k < roots_found_.size(); ++k) {
+        if (roots_found_[k] == 0) continue;
+        // a banded relation's root is a real crossing, by more than the band
+        const bool banded = m_->layout.relation_band >= 0 &&
+                            m_->frame[static_cast<std::size_t>(m_->layout.relation_band) + k] != 0;
+        if (relation_sense_[k] == 0 || banded || !(std::abs(g_[k]) <= kRelationNoise)) return false;
+        found.push_back(k);
+    }
+    if (found.empty() || m_->layout.relation_band < 0) return false;
+    for (std::size_t k : found) m_->frame[static_cast<std::size_t>(m_->layout.relation_band) + k] = 1;
+    return true;
+}
+
 void Run::note_zero_relations() {
     zero_relations_.clear();
     if (relation_sense_.empty()) return;
     m_->zero_crossings->run(m_->frame.data(), nullptr, nullptr, g_.data());
-    for (std::size_t k = 0; k < relation_sense_.size(); ++k)
-        if (relation_sense_[k] != 0 && g_[k] == 0) zero_relations_.push_back(k);
+    const auto rel = static_cast<std::size_t>(m_->layout.relation);
+    for (std::size_t k = 0; k < relation_sense_.size(); ++k) {
+        if (relation_sense_[k] == 0) continue;
+        if (g_[k] == 0) {
+            zero_relations_.push_back(k);
+            continue;
+        }
+        // a banded relation (noise_root) whose function is already on the other side of its
+        // band as IDA restarts (the re-initialization after an event moved a stuck speed off
+        // zero): IDA sees no sign change, so it is watched like one leaving zero
+        const bool banded = m_->layout.relation_band >= 0 &&
+                            m_->frame[static_cast<std::size_t>(m_->layout.relation_band) + k] != 0;
+        const bool fresh = relation_sense_[k] > 0 ? g_[k] > 0 : g_[k] < 0;
+        if (banded && fresh != (m_->frame[rel + k] != 0)) zero_relations_.push_back(k);
+    }
 }
 
 double Run::locate_left_zero(double t) {
@@ -520,14 +562,18 @@ SimulationResult Run::run() {
         }
         const bool at_sample = flag == IDA_TSTOP_RETURN && std::abs(tret - next_sample) <= SampleClock::time_epsilon(tret);
         bool event = flag == IDA_ROOT_RETURN || at_sample;
-        if (!event) {  // a crossing IDA cannot see (relation_left_zero): a state event
+        if (flag == IDA_ROOT_RETURN && !at_sample && noise_root()) {
+            ++result_.stats.noise_crossings;
+            event = false;
+            evaluate_at(tret, ida_->y(), ida_->yp());
+        } else if (!event) {  // a crossing IDA cannot see (relation_left_zero): a state event
             evaluate_at(tret, ida_->y(), ida_->yp());
             missed_crossing_ = relation_left_zero();
             if (missed_crossing_) {
                 tret = locate_left_zero(tret);
                 event = true;
             } else if (!zero_relations_.empty()) {  // those that left zero did not flip
-                std::erase_if(zero_relations_, [&](std::size_t k) { return g_[k] != 0; });
+                std::erase_if(zero_relations_, [&](std::size_t k) { return std::abs(g_[k]) > kRelationNoise; });
             }
         }
         if (!emit_outputs_until(tret, !event)) return fail(result_.message);

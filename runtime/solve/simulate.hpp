@@ -32,6 +32,8 @@ struct SimulationStats {
     std::int64_t state_events = 0, time_events = 0, event_iterations = 0;
     /// events after which IDA went on with its corrected history instead of restarting
     std::int64_t continued_events = 0;
+    /// zero crossings IDA reported that stayed within rounding noise of zero (no event)
+    std::int64_t noise_crossings = 0;
     std::int64_t nonlinear_iterations = 0, error_test_failures = 0;
     double init_seconds = 0, integrate_seconds = 0;
     std::string backend;  ///< what ran the programs: "vm", "jit", "vm, native (jit) from t = ..."
