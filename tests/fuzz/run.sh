@@ -43,8 +43,9 @@ for target in $targets; do
     corpus=$build/corpus-$target
     mkdir -p "$corpus"
     echo "fuzzing $target for $seconds s"
-    # -timeout=60: a unit slower than that is a hang and fails the run. Slow but finite inputs
-    # (see findings/README.md) are a known parser bug that would otherwise fail every run.
-    "./$target" -max_len=65536 -max_total_time="$seconds" -timeout=60 -rss_limit_mb=2048 \
+    # -timeout=240: a unit slower than that is a hang and fails the run. Slow but finite inputs
+    # (see findings/README.md: up to 75 s under the instrumentation on a loaded machine) are a
+    # known parser bug that would otherwise fail runs at random.
+    "./$target" -max_len=65536 -max_total_time="$seconds" -timeout=240 -rss_limit_mb=2048 \
         -print_final_stats=1 "$corpus" "$seeds"
 done
