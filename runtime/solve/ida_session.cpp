@@ -216,6 +216,24 @@ bool IdaSession::explicit_derivatives(double t) {
     return try_derivative_rows(t);
 }
 
+double IdaSession::initial_step_after_jump(double h, const double* yp_before) {
+    if (!(h > 0) || !mem_ || n_ == 0) return 0;
+    N_Vector weights = N_VClone(y_);
+    if (!weights) return 0;
+    double norm = 0;
+    if (IDAGetErrWeights(mem_, weights) == IDA_SUCCESS) {
+        const double* w = N_VGetArrayPointer(weights);
+        const double* yp_now = yp();
+        for (std::int64_t i = 0; i < n_; ++i) {
+            const double d = w[i] * (yp_now[i] - yp_before[i]);
+            norm += d * d;
+        }
+        norm = std::sqrt(norm / static_cast<double>(n_));
+    }
+    N_VDestroy(weights);
+    return h * norm > 1 ? 0 : h;
+}
+
 bool IdaSession::continue_after_event(double t, const double* yp_before, const double* g) {
 #if SUNDIALS_VERSION_MAJOR != 6
     (void)t, (void)yp_before, (void)g;

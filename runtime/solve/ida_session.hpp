@@ -58,6 +58,11 @@ public:
     /// should satisfy the model's equations at the written y. False (yp unchanged) where the
     /// model has no explicit state form.
     bool derivatives_explicit(double t, const double* y, double* yp);
+    /// The first step after an event: the last step's length h, unless y' jumped so far that
+    /// h times the jump (in IDA's error weights) exceeds 1, the order of what one step may move
+    /// y: a stiff loop's step response then needs a short first step, so IDA estimates it from
+    /// y' (0 = IDA's own estimate).
+    double initial_step_after_jump(double h, const double* yp_before);
     /// Goes on after an event at t = the end of the last step (a sample instant, a stop time)
     /// without a restart: y is continuous there and only y' jumps, from `yp_before` to yp(), so
     /// the history polynomial is corrected by (s - t) (y'(t+) - y'(t-)) and IDA keeps its order

@@ -420,7 +420,7 @@ bool Run::handle_event(double t, bool state_event, SimulationStatus& stop) {
             // y' explicit, or F = 0 already holds with the mixed systems solved: IDACalcIC would
             // only move y' within its tolerance, enough to flip a relation on a quantity near zero
             // (the speed of a bearing just broken away) against the value the iteration froze
-            if (h > 0) IDASetInitStep(ida_->mem(), h);
+            IDASetInitStep(ida_->mem(), ida_->initial_step_after_jump(h, yp_before_.data()));
         } else if (m_->size() > 0) {
             double tout1 = te + (h > 0 ? h : 1e-6 * std::max(1.0, options_.stop_time - options_.start_time));
             ida_->health.clear();
@@ -429,7 +429,8 @@ bool Run::handle_event(double t, bool state_event, SimulationStatus& stop) {
                 result_.message = "re-initialization after the event: " + report_ida_failure(*m_, *ida_, flag, te, diags_);
                 return false;
             }
-            if (ida_->restart(te, message) && h > 0) IDASetInitStep(ida_->mem(), h);
+            if (ida_->restart(te, message))
+                IDASetInitStep(ida_->mem(), ida_->initial_step_after_jump(h, yp_before_.data()));
         }
         evaluate_at(te, y, yp);
     } else if (state_event) {

@@ -11,6 +11,12 @@ foreach(case ${sim_cases})
     set_tests_properties(sim.${name} PROPERTIES LABELS sim TIMEOUT 300)
 endforeach()
 
+# the main example (the README's first command runs it) to its end, with its own checks
+add_test(NAME sim.main_example
+         COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_sim.py --lbrm $<TARGET_FILE:lbrm>
+                 ${PROJECT_SOURCE_DIR}/examples/two_axis_drive.lbr)
+set_tests_properties(sim.main_example PROPERTIES LABELS sim TIMEOUT 300)
+
 # Ctrl-C keeps the rows computed (needs a POSIX signal; the run is killed after about a second)
 add_test(NAME sim.interrupt
          COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_interrupt.py --lbrm $<TARGET_FILE:lbrm>)
