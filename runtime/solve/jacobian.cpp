@@ -48,31 +48,23 @@ bool JacobianFill::evaluate(double t, double* y, double* yp, double cj) {
     m_.jacobian->run(m_.frame.data(), nullptr, nullptr, values_.data());
     for (std::size_t c = 0; c < numeric_columns_.size(); ++c) {
         const auto j = static_cast<std::size_t>(numeric_columns_[c]);
-        const bool state = m_.model.yp_symbols[j] >= 0;
-        const double y0 = y[j], yp0 = yp[j];
         // y and y' are perturbed one at a time: a joint perturbation (h, cj h) would move y' by
         // cj h, far outside the linear range when cj is large (small steps) and F is nonlinear
-        // in y' (centripetal terms).
-        // the program left these parts out: add them
-        if (!numeric_y_entries_[c].empty()) {
-            const double h = 1.5e-8 * std::max(std::abs(y0), 1.0);
-            y[j] = y0 + h;
+        // in y' (centripetal terms). The program left these parts out: add them.
+        auto add_difference = [&](double* v, const std::vector<std::int32_t>& entries, double scale) {
+            if (entries.empty()) return;
+            const double v0 = v[j];
+            const double h = 1.5e-8 * std::max(std::abs(v0), 1.0);
+            v[j] = v0 + h;
             m_.run_residual(t, y, yp, f1_.data());
-            y[j] = y0;
-            for (std::int32_t e : numeric_y_entries_[c]) {
+            v[j] = v0;
+            for (std::int32_t e : entries) {
                 const auto row = static_cast<std::size_t>(m_.dae.jacobian[static_cast<std::size_t>(e)].row);
-                values_[static_cast<std::size_t>(e)] += (f1_[row] - f0_[row]) / h;
+                values_[static_cast<std::size_t>(e)] += scale * (f1_[row] - f0_[row]) / h;
             }
-        }
-        if (!state || numeric_yp_entries_[c].empty()) continue;
-        const double hp = 1.5e-8 * std::max(std::abs(yp0), 1.0);
-        yp[j] = yp0 + hp;
-        m_.run_residual(t, y, yp, f1_.data());
-        yp[j] = yp0;
-        for (std::int32_t e : numeric_yp_entries_[c]) {
-            const auto row = static_cast<std::size_t>(m_.dae.jacobian[static_cast<std::size_t>(e)].row);
-            values_[static_cast<std::size_t>(e)] += cj * (f1_[row] - f0_[row]) / hp;
-        }
+        };
+        add_difference(y, numeric_y_entries_[c], 1.0);
+        if (m_.model.yp_symbols[j] >= 0) add_difference(yp, numeric_yp_entries_[c], cj);
     }
     if (check_) compare_with_differences(t, y, yp, cj);
     return std::all_of(values_.begin(), values_.end(), [](double v) { return std::isfinite(v); });
