@@ -1,6 +1,7 @@
 #include "runtime/solve/events.hpp"
 
 #include "runtime/solve/diagnose.hpp"
+#include "runtime/solve/relation_sense.hpp"
 
 #include "lang/symbolic/evaluate.hpp"
 
@@ -78,20 +79,7 @@ EventHandler::EventHandler(LoadedModel& m) : m_(m) {
     residual_.assign(std::max<std::size_t>(m.size(), 1), 0.0);
     relations_before_.assign(static_cast<std::size_t>(m.layout.relations), 0.0);
     g_.assign(static_cast<std::size_t>(std::max(m.layout.relations, 1)), 0.0);
-    for (symbolic::NodeId z : m.dae.zero_crossings) {
-        const symbolic::Node& node = m.dae.system.dag.node(z);
-        std::int8_t sense = 0;
-        if (node.kind == symbolic::Kind::Compare) {
-            switch (static_cast<symbolic::Cmp>(node.op)) {
-            case symbolic::Cmp::Gt: sense = 1; break;
-            case symbolic::Cmp::Ge: sense = 2; break;
-            case symbolic::Cmp::Lt: sense = -1; break;
-            case symbolic::Cmp::Le: sense = -2; break;
-            default: break;
-            }
-        }
-        sense_.push_back(sense);
-    }
+    sense_ = relation_senses(m.dae);
     // the unknowns and rows of the mixed systems: the Residual blocks torn to an algebraic
     // component, with their other tearing variables (state derivatives, in y'); the states and
     // every other y' stay as IDA has them, so the relations see what IDA's zero crossings see
@@ -300,13 +288,7 @@ bool EventHandler::solve_mixed(double t, double* y, double* yp) {
         if (banded) std::copy(band_saved_.begin(), band_saved_.end(), band);
         for (std::size_t k = 0; k < nrel && k < sense_.size(); ++k) {
             const double g = g_[k];
-            switch (sense_[k]) {
-            case 1: fresh[k] = g > 0; break;
-            case 2: fresh[k] = g >= 0; break;
-            case -1: fresh[k] = g < 0; break;
-            case -2: fresh[k] = g <= 0; break;
-            default: break;
-            }
+            if (sense_[k] != 0) fresh[k] = relation_holds(sense_[k], g);
         }
         return ok;
     };

@@ -5,6 +5,7 @@
 
 #include "runtime/solve/diagnose.hpp"
 #include "runtime/solve/events.hpp"
+#include "runtime/solve/relation_sense.hpp"
 #include "runtime/solve/ida_session.hpp"
 #include "runtime/solve/initialize.hpp"
 #include "runtime/solve/jacobian.hpp"
@@ -252,7 +253,7 @@ bool Run::relation_left_zero() {
     for (std::size_t k : zero_relations_) {
         const double g = g_[k];
         if (!(std::abs(g) > kRelationNoise) || !std::isfinite(g)) continue;  // still at zero
-        const bool fresh = relation_sense_[k] > 0 ? g > 0 : g < 0;
+        const bool fresh = relation_holds(relation_sense_[k], g);
         if (fresh != (m_->frame[rel + k] != 0)) return true;
     }
     return false;
@@ -295,7 +296,7 @@ void Run::note_zero_relations() {
         // zero): IDA sees no sign change, so it is watched like one leaving zero
         const bool banded = m_->layout.relation_band >= 0 &&
                             m_->frame[static_cast<std::size_t>(m_->layout.relation_band) + k] != 0;
-        const bool fresh = relation_sense_[k] > 0 ? g_[k] > 0 : g_[k] < 0;
+        const bool fresh = relation_holds(relation_sense_[k], g_[k]);
         if (banded && fresh != (m_->frame[rel + k] != 0)) zero_relations_.push_back(k);
     }
 }
@@ -475,20 +476,7 @@ SimulationResult Run::run() {
     asserts_.assign(static_cast<std::size_t>(std::max(model_.assertions.outputs, 1)), 0.0);
     g_.assign(static_cast<std::size_t>(std::max(m_->layout.relations, 1)), 0.0);
     roots_found_.assign(static_cast<std::size_t>(m_->layout.relations), 0);
-    for (dae::NodeId z : dae_.zero_crossings) {
-        const symbolic::Node& node = dae_.system.dag.node(z);
-        std::int8_t sense = 0;
-        if (node.kind == symbolic::Kind::Compare) {
-            switch (static_cast<symbolic::Cmp>(node.op)) {
-            case symbolic::Cmp::Gt: sense = 1; break;
-            case symbolic::Cmp::Ge: sense = 2; break;
-            case symbolic::Cmp::Lt: sense = -1; break;
-            case symbolic::Cmp::Le: sense = -2; break;
-            default: break;
-            }
-        }
-        relation_sense_.push_back(sense);
-    }
+    relation_sense_ = relation_senses(dae_);
     if (relation_sense_.size() != static_cast<std::size_t>(m_->layout.relations)) relation_sense_.clear();
     for (const dae::Assertion& a : dae_.system.assertions) assert_level_.push_back(assertion_level(*m_, a.level));
     warned_.assign(assert_level_.size(), false);
