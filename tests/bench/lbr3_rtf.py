@@ -28,33 +28,15 @@ import sys
 import tempfile
 
 import numpy as np
-import scipy.io
 from scipy.spatial.transform import Rotation
+
+from sim_speed import read_mat  # the result file as name -> values (the same folder)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 EXAMPLE = os.path.join(ROOT, "examples", "lbr3", "Lbr3Symmetric.lbr")
 HOLD = os.path.join(HERE, "lbr3_hold.lbr")
 LOAD = (3.0, [0, 0, 0.05], [0.005, 0, 0, 0.005, 0, 0.004])  # both models' payload
-
-
-def read_mat(path):
-    """Signals of a Dymola/OpenModelica trajectory file (the layout of tests/sim/run_sim.py)."""
-    m = scipy.io.loadmat(path, chars_as_strings=False)
-    aclass = ["".join(row).rstrip() for row in m["Aclass"]]
-    transposed = len(aclass) > 3 and aclass[3] == "binTrans"
-    names = m["name"].T if transposed else m["name"]
-    names = ["".join(chars).rstrip("\x00 ") for chars in names]
-    info = m["dataInfo"].T if transposed else m["dataInfo"]
-    d1, d2 = m["data_1"], m["data_2"]
-    if transposed:
-        d1, d2 = d1.T, d2.T
-    signals = {}
-    for name, (matrix, column, _, _) in zip(names, info):
-        sign = -1.0 if column < 0 else 1.0
-        col = abs(int(column)) - 1
-        signals[name] = np.full(d2.shape[0], sign * d1[0, col]) if matrix == 1 else sign * d2[:, col]
-    return signals
 
 
 def summary(text):
