@@ -12,22 +12,29 @@
 #                             over stdlib/ and examples/: no string or comment left open
 #   editors.vim_selftest      those checks fail on broken copies of editors/vim
 # node, npm and vim are required (CI installs them): a missing one fails the configuration
-# rather than skipping the cases.
+# rather than skipping the cases; -DLBRM_EDITOR_TESTS=OFF leaves the cases out on purpose.
+option(LBRM_EDITOR_TESTS "check editors/ with node (VS Code's grammar engine) and vim" ON)
+if(NOT LBRM_EDITOR_TESTS)
+    message(STATUS "lbrm: tests/editors left out (LBRM_EDITOR_TESTS=OFF)")
+    return()
+endif()
+set(off_hint "or configure with -DLBRM_EDITOR_TESTS=OFF to leave these tests out")
 find_program(LBRM_NODE NAMES node nodejs)
 find_program(LBRM_NPM npm)
 find_program(LBRM_VIM vim)
 if(NOT LBRM_NODE OR NOT LBRM_NPM)
     message(FATAL_ERROR "tests/editors needs node (>= 18) and npm to check editors/vscode "
-                        "(Debian 12: apt-get install nodejs npm); node: ${LBRM_NODE}, npm: ${LBRM_NPM}")
+                        "(Debian 12: apt-get install nodejs npm), ${off_hint}; node: ${LBRM_NODE}, "
+                        "npm: ${LBRM_NPM}")
 endif()
 if(NOT LBRM_VIM)
     message(FATAL_ERROR "tests/editors needs vim with +syntax to check editors/vim (Debian 12: "
-                        "apt-get install vim; vim-tiny has no syntax highlighting)")
+                        "apt-get install vim; vim-tiny has no syntax highlighting), ${off_hint}")
 endif()
 execute_process(COMMAND ${LBRM_VIM} --version OUTPUT_VARIABLE vim_version RESULT_VARIABLE vim_rc)
 if(NOT vim_rc EQUAL 0 OR NOT vim_version MATCHES "\\+syntax")
     message(FATAL_ERROR "${LBRM_VIM} has no +syntax (vim-tiny?); tests/editors needs the vim "
-                        "package (Debian 12: apt-get install vim)")
+                        "package (Debian 12: apt-get install vim), ${off_hint}")
 endif()
 
 set(npm_dir ${CMAKE_CURRENT_BINARY_DIR}/npm)
