@@ -101,6 +101,7 @@ call s:Expect('^\s*\zsconnect(', 'lbrKeyword')
 " types, builtins, literals
 call s:Expect('= \zsReal(final', 'lbrType')
 call s:Expect('^\s*\zsInteger i;', 'lbrType')
+call s:Expect('= \zsStateSelect.prefer', 'lbrType')
 call s:Expect('\zsder(phi', 'lbrBuiltin')
 call s:Expect('\zssin(phi', 'lbrBuiltin')
 call s:Expect('\zsnoEvent(', 'lbrBuiltin')

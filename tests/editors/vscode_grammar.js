@@ -381,7 +381,7 @@ function checkCorpus(grammar, root) {
         const kind = rel.startsWith('tests' + path.sep) ? expectation(text) : 'clean';
         const tk = tokenize(grammar, text);
         tokens += tk.tokens.length; lines += tk.lines; bytes += text.length;
-        for (const t of tk.tokens) seen.add(pathKey(t.scopes));
+        if (rel === path.join('tests', 'editors', 'sample.lbr')) for (const t of tk.tokens) seen.add(pathKey(t.scopes));
         const found = check(tk, { brackets: kind === 'clean', invalid: kind !== 'clean' });
         if (kind === 'lexical') {
             // the grammar must see the error too
@@ -393,10 +393,10 @@ function checkCorpus(grammar, root) {
             for (const p of found) problems.push(`${rel}:${p}`);
         }
     }
-    // every scope path a well-formed file can have occurs somewhere (else a rule is dead, or
-    // the known lines and tests/editors/sample.lbr miss a construct)
+    // every scope path a well-formed file can have occurs in the sample (else a rule is dead,
+    // or the sample misses a construct)
     const unused = [...ALLOWED].filter((k) => !seen.has(k));
-    for (const k of unused) problems.push(`scope path never produced by the corpus: ${k}`);
+    for (const k of unused) problems.push(`tests/editors/sample.lbr: no token has the scope path ${k}`);
     if (files.length < 100) problems.push(`only ${files.length} .lbr files found under ${root}`);
     return { problems, summary: `${files.length} files (${lexical} with an expected lexical error), ${lines} lines, ${bytes} bytes, ${tokens} tokens` };
 }
