@@ -38,24 +38,6 @@ bool is_attribute_name(BuiltinType t, std::string_view n) {
     }
 }
 
-const char* restriction_name(ast::Restriction r) {
-    switch (r) {
-    case ast::Restriction::Class: return "class";
-    case ast::Restriction::Model: return "model";
-    case ast::Restriction::Record: return "record";
-    case ast::Restriction::OperatorRecord: return "operator record";
-    case ast::Restriction::Block: return "block";
-    case ast::Restriction::Connector: return "connector";
-    case ast::Restriction::ExpandableConnector: return "expandable connector";
-    case ast::Restriction::Type: return "type";
-    case ast::Restriction::Package: return "package";
-    case ast::Restriction::Function: return "function";
-    case ast::Restriction::OperatorFunction: return "operator function";
-    case ast::Restriction::Operator: return "operator";
-    }
-    return "class";
-}
-
 std::string subs_text(const std::vector<std::int64_t>& subs) {
     std::string s = "[";
     for (std::size_t i = 0; i < subs.size(); ++i) {
@@ -377,7 +359,7 @@ bool is_subtype(sema::ClassTree& tree, ClassNode* derived, ClassNode* base) {
 bool Flattener::check_prefixes(Instance* node, const ast::Element* el) {
     ClassNode* cls = node->cls;
     const ast::TypePrefix& p = el->prefix;
-    auto kind_name = [&]() { return restriction_name(cls->restriction); };
+    auto kind_name = [&]() { return ast::restriction_keyword(cls->restriction); };
     bool is_model_like = cls->builtin == BuiltinType::None &&
                          (cls->restriction == ast::Restriction::Model ||
                           cls->restriction == ast::Restriction::Block);
@@ -830,7 +812,7 @@ bool Flattener::expand(Instance* node) {
     if (mod && mod->binding && cls->restriction != ast::Restriction::Record) {
         diags.error("S027", mod->binding_span,
                     fmt::format("`{}` of {} `{}` cannot have a binding", node->name,
-                                restriction_name(cls->restriction), cls->name));
+                                ast::restriction_keyword(cls->restriction), cls->name));
     }
     if (!dims.empty()) {
         node->kind = InstKind::Array;

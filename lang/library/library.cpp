@@ -34,24 +34,6 @@ std::string dotted(const std::string& parent, std::string_view name) {
     return parent.empty() ? std::string(name) : parent + "." + std::string(name);
 }
 
-std::string_view restriction_name(ast::Restriction r) {
-    switch (r) {
-    case ast::Restriction::Class: return "class";
-    case ast::Restriction::Model: return "model";
-    case ast::Restriction::Record: return "record";
-    case ast::Restriction::OperatorRecord: return "operator record";
-    case ast::Restriction::Block: return "block";
-    case ast::Restriction::Connector: return "connector";
-    case ast::Restriction::ExpandableConnector: return "expandable connector";
-    case ast::Restriction::Type: return "type";
-    case ast::Restriction::Package: return "package";
-    case ast::Restriction::Function: return "function";
-    case ast::Restriction::OperatorFunction: return "operator function";
-    case ast::Restriction::Operator: return "operator";
-    }
-    return "class";
-}
-
 // A name that can be a file or folder name of a class: no path separators, no `..`.
 bool usable_as_file_name(std::string_view name) {
     if (name.empty() || name.front() == '.') return false;
@@ -257,7 +239,7 @@ ast::ClassDefPtr Library::Impl::load_library_file(int root, const std::string& r
         diags.error("L009", cls->name.span,
                     fmt::format("`{}` defines a {}; the package file of a folder defines a "
                                 "package",
-                                path, restriction_name(cls->restriction)));
+                                path, ast::restriction_keyword(cls->restriction)));
         return nullptr;
     }
     register_tree(cls, dotted(parent, name), package_file ? root : -1, folder);

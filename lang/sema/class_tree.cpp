@@ -330,25 +330,6 @@ bool base_kind_allowed(const ClassNode* derived, const ClassNode* base) {
     }
 }
 
-const char* kind_text(ast::Restriction r) {
-    using R = ast::Restriction;
-    switch (r) {
-    case R::Class: return "class";
-    case R::Model: return "model";
-    case R::Record: return "record";
-    case R::OperatorRecord: return "operator record";
-    case R::Block: return "block";
-    case R::Connector: return "connector";
-    case R::ExpandableConnector: return "expandable connector";
-    case R::Type: return "type";
-    case R::Package: return "package";
-    case R::Function: return "function";
-    case R::OperatorFunction: return "operator function";
-    case R::Operator: return "operator";
-    }
-    return "class";
-}
-
 std::vector<std::pair<std::string, ModPtr>> class_redeclares_of(const ModPtr& m) {
     std::vector<std::pair<std::string, ModPtr>> r;
     if (!m) return r;
@@ -381,9 +362,11 @@ void ClassTree::elaborate_short(ClassNode* c) {
     if (!elaborate(base)) return;
     if (!base_kind_allowed(c, base)) {
         diags_.error("S015", d.base.span,
-                     fmt::format("a {} cannot be defined as {} `{}`", kind_text(c->restriction),
-                                 base->builtin != BuiltinType::None ? "builtin type"
-                                                                    : kind_text(base->restriction),
+                     fmt::format("a {} cannot be defined as {} `{}`",
+                                 ast::restriction_keyword(c->restriction),
+                                 base->builtin != BuiltinType::None
+                                     ? "builtin type"
+                                     : ast::restriction_keyword(base->restriction),
                                  base->name));
         return;
     }
@@ -560,10 +543,11 @@ void ClassTree::elaborate_long(ClassNode* c) {
             if (!elaborate(base)) break;
             if (!base_kind_allowed(c, base)) {
                 diags_.error("S015", el.type.span,
-                             fmt::format("a {} cannot extend {} `{}`", kind_text(c->restriction),
+                             fmt::format("a {} cannot extend {} `{}`",
+                                         ast::restriction_keyword(c->restriction),
                                          base->builtin != BuiltinType::None
                                              ? "builtin type"
-                                             : kind_text(base->restriction),
+                                             : ast::restriction_keyword(base->restriction),
                                          base->name));
                 break;
             }

@@ -276,6 +276,25 @@ enum class Restriction {
 };
 // clang-format on
 
+/// The keyword of a restriction as written: `model`, `expandable connector`, ...
+constexpr const char* restriction_keyword(Restriction r) {
+    switch (r) {
+    case Restriction::Class: return "class";
+    case Restriction::Model: return "model";
+    case Restriction::Record: return "record";
+    case Restriction::OperatorRecord: return "operator record";
+    case Restriction::Block: return "block";
+    case Restriction::Connector: return "connector";
+    case Restriction::ExpandableConnector: return "expandable connector";
+    case Restriction::Type: return "type";
+    case Restriction::Package: return "package";
+    case Restriction::Function: return "function";
+    case Restriction::OperatorFunction: return "operator function";
+    case Restriction::Operator: return "operator";
+    }
+    return "class";
+}
+
 struct EnumLiteral {
     Name name;
     std::string description;
