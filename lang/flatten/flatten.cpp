@@ -461,12 +461,12 @@ void Flattener::check_balance() {
     }
 }
 
-std::optional<flat::FlatModel> Flattener::run(std::string_view class_name) {
+bool Flattener::prepare(std::string_view class_name) {
     std::size_t errors_before = diags.error_count();
     root_cls = tree.resolve_qualified(class_name);
     if (!root_cls) {
         diags.error("S003", syntax::Span{}, fmt::format("unknown class `{}`", class_name));
-        return std::nullopt;
+        return false;
     }
     model.name = root_cls->name;
     // operator functions (overloaded operators, chapter 14) are outside the subset: one declared
@@ -479,13 +479,13 @@ std::optional<flat::FlatModel> Flattener::run(std::string_view class_name) {
             if (n && n->def && n->def->restriction == ast::Restriction::OperatorFunction)
                 diags.error("S001", n->def->name.span, "unsupported: operator functions");
         }
-        if (diags.error_count() != errors_before) return std::nullopt;
+        if (diags.error_count() != errors_before) return false;
     }
-    if (!tree.elaborate(root_cls)) return std::nullopt;
+    if (!tree.elaborate(root_cls)) return false;
     if (root_cls->builtin != BuiltinType::None) {
         diags.error("S002", root_cls->def ? root_cls->def->name.span : syntax::Span{},
                     fmt::format("`{}` is a type, not a model", root_cls->name));
-        return std::nullopt;
+        return false;
     }
     if (root_cls->restriction == ast::Restriction::Package ||
         root_cls->restriction == ast::Restriction::Function) {
@@ -493,21 +493,32 @@ std::optional<flat::FlatModel> Flattener::run(std::string_view class_name) {
                     fmt::format("`{}` is a {}, not a model", root_cls->name,
                                 root_cls->restriction == ast::Restriction::Package ? "package"
                                                                                    : "function"));
-        return std::nullopt;
+        return false;
     }
     if (!class_ok_for_instance(root_cls, root_cls->def ? root_cls->def->name.span : syntax::Span{}))
-        return std::nullopt;
+        return false;
     instantiate_root(root_cls);
-    if (diags.error_count() != errors_before || size_limit_hit) return std::nullopt;
+    if (diags.error_count() != errors_before || size_limit_hit) return false;
     create_variables(root.get());
     for (std::size_t i = 0; i < var_node.size();) {
         Instance* node = var_node[i];
         fill_variable(static_cast<std::int32_t>(i));
         i += static_cast<std::size_t>(std::max<std::int64_t>(1, node->scalar_count()));
     }
-    if (diags.error_count() != errors_before) return std::nullopt;
+    if (diags.error_count() != errors_before) return false;
     check_parameter_cycles();
-    if (diags.error_count() != errors_before) return std::nullopt;
+    return diags.error_count() == errors_before;
+}
+
+std::optional<expr::Value> Flattener::evaluate_in_root(const ast::Expr& e) {
+    TranslateCtx ctx;
+    ctx.env = Env{root_cls, root.get()};
+    return eval_structural(e, ctx, "expression");
+}
+
+std::optional<flat::FlatModel> Flattener::run(std::string_view class_name) {
+    std::size_t errors_before = diags.error_count();
+    if (!prepare(class_name)) return std::nullopt;
     flatten_equations(root.get());
     if (diags.error_count() != errors_before) return std::nullopt;
     build_connections();
@@ -543,6 +554,29 @@ std::optional<flat::FlatModel> flatten_class(library::Library& lib, std::string_
                                              const FlattenLimits& limits) {
     Flattener f(lib, diags, limits);
     return f.run(class_name);
+}
+
+std::vector<std::optional<expr::Value>> evaluate_in_class(
+    library::Library& lib, std::string_view class_name, const std::vector<const ast::Expr*>& exprs,
+    syntax::Diagnostics& diags, std::vector<flat::EnumType>* enums) {
+    std::vector<std::optional<expr::Value>> values(exprs.size());
+    Flattener f(lib, diags, {});
+    if (!f.prepare(class_name)) return values;
+    for (std::size_t i = 0; i < exprs.size(); ++i) values[i] = f.evaluate_in_root(*exprs[i]);
+    if (enums) *enums = f.model.enums;
+    return values;
+}
+
+bool instantiate_class(library::Library& lib, std::string_view class_name,
+                       syntax::Diagnostics& diags) {
+    Flattener f(lib, diags, {});
+    return f.prepare(class_name);
+}
+
+flat::Experiment experiment_of(const ast::ClassDef& def) {
+    flat::Experiment ex;
+    read_experiment(&def, ex);
+    return ex;
 }
 
 ModelCounts count(const flat::FlatModel& model) {

@@ -6,6 +6,7 @@
 // zero under the inside/outside sign rule, unconnected flows zero), and checks the balance.
 #pragma once
 
+#include "lang/expr/value.hpp"
 #include "lang/flatten/flat_model.hpp"
 #include "lang/library/library.hpp"
 #include "lang/syntax/diagnostics.hpp"
@@ -14,6 +15,7 @@
 #include <iosfwd>
 #include <optional>
 #include <string_view>
+#include <vector>
 
 namespace lbrm::flatten {
 
@@ -26,6 +28,23 @@ struct FlattenLimits {
 std::optional<flat::FlatModel> flatten_class(library::Library& lib, std::string_view class_name,
                                              syntax::Diagnostics& diags,
                                              const FlattenLimits& limits = {});
+
+/// Evaluates each of `exprs` as if written in class `class_name` (fully qualified): its
+/// parameters and constants, the functions and classes it can see (the REPL's expressions); the
+/// class is instantiated once for all. An entry is nullopt after an error, reported (e.g. S220
+/// for a variable without a value known before simulation); all are when the class fails.
+/// `enums`, if given, receives the enumeration types the values refer to (for printing them).
+std::vector<std::optional<expr::Value>> evaluate_in_class(
+    library::Library& lib, std::string_view class_name, const std::vector<const ast::Expr*>& exprs,
+    syntax::Diagnostics& diags, std::vector<flat::EnumType>* enums = nullptr);
+
+/// Instantiates the class and evaluates what it needs to (sizes, conditions, structural
+/// parameters) without its equations: a quick check of a modification. false after an error.
+bool instantiate_class(library::Library& lib, std::string_view class_name,
+                       syntax::Diagnostics& diags);
+
+/// The settings of a class's `annotation(experiment(StartTime, StopTime, Tolerance, Interval))`.
+flat::Experiment experiment_of(const ast::ClassDef& def);
 
 /// The counts `lbrm check` prints.
 struct ModelCounts {

@@ -119,6 +119,11 @@ class Flattener {
 public:
     Flattener(library::Library& lib, syntax::Diagnostics& diags, const FlattenLimits& limits);
     std::optional<flat::FlatModel> run(std::string_view class_name);
+    /// The first half of run(): the instance tree and the variables with their bindings, so
+    /// parameters can be evaluated; false after an error.
+    bool prepare(std::string_view class_name);
+    /// An expression in the scope of the root class (after prepare()).
+    std::optional<expr::Value> evaluate_in_root(const ast::Expr& e);
 
     // ---- instantiate.cpp
     void instantiate_root(ClassNode* cls);

@@ -56,6 +56,12 @@ public:
     /// The files the spans refer to (e.g. to resolve a path relative to the file of a call).
     const SourceManager& sources() const { return sources_; }
 
+    /// Forgets every report (a REPL prints each command's reports, then starts afresh).
+    void clear() {
+        list_.clear();
+        error_count_ = 0;
+    }
+
     /// Prints every diagnostic in the format above (with a summary line when errors were dropped).
     void render(std::ostream& out) const;
     static void render_one(std::ostream& out, const SourceManager& sources, const Diagnostic& d);
