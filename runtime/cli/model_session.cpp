@@ -37,16 +37,20 @@ std::optional<flat::FlatModel> ModelSession::flatten() {
     return model;
 }
 
-std::optional<dae::Dae> ModelSession::reduce(flat::FlatModel model) {
+std::optional<dae::Dae> reduce_model(flat::FlatModel model, syntax::Diagnostics& diags) {
     if (!model.unrooted.empty()) {  // balanced as a component (4.7), not a simulation model
-        diags_.error("F025", syntax::Span{},
-                     fmt::format("`{}` is a component model: the overdetermined connector `{}` "
-                                 "reaches no Connections.root (its root is outside the class); "
-                                 "connect it to a World or a fixed frame to reduce or simulate it",
-                                 model.name, model.unrooted.front()));
+        diags.error("F025", syntax::Span{},
+                    fmt::format("`{}` is a component model: the overdetermined connector `{}` "
+                                "reaches no Connections.root (its root is outside the class); "
+                                "connect it to a World or a fixed frame to reduce or simulate it",
+                                model.name, model.unrooted.front()));
         return std::nullopt;
     }
-    std::optional<dae::Dae> result = dae::reduce(std::move(model), diags_);
+    return dae::reduce(std::move(model), diags);
+}
+
+std::optional<dae::Dae> ModelSession::reduce(flat::FlatModel model) {
+    std::optional<dae::Dae> result = reduce_model(std::move(model), diags_);
     Clock::time_point now = Clock::now();
     if (result) {  // the passes' own times, then the rest (printing excluded) as "reduce"
         double passes = 0;

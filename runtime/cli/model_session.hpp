@@ -18,6 +18,10 @@
 
 namespace lbrm::cli {
 
+/// Symbolic reduction of a flat model meant for simulation: a component model (whose
+/// overdetermined connectors reach no root) is an error F025. nullopt after an error.
+std::optional<dae::Dae> reduce_model(flat::FlatModel model, syntax::Diagnostics& diags);
+
 class ModelSession {
 public:
     ModelSession(const ParsedOptions& options, CommandContext& ctx);

@@ -9,6 +9,7 @@
 #include "runtime/cli/progress_bar.hpp"
 #include "runtime/cli/result_columns.hpp"
 #include "runtime/cli/run_settings.hpp"
+#include "runtime/cli/run_summary.hpp"
 #include "runtime/eval/compiled_model.hpp"
 #include "runtime/results/result_writer.hpp"
 #include "runtime/solve/simulate.hpp"
@@ -69,16 +70,6 @@ private:
     double last_time_ = 0;
 };
 
-const char* status_word(solve::SimulationStatus s) {
-    switch (s) {
-    case solve::SimulationStatus::Finished: return "finished";
-    case solve::SimulationStatus::Terminated: return "terminated by terminate()";
-    case solve::SimulationStatus::Failed: return "FAILED";
-    case solve::SimulationStatus::Interrupted: return "interrupted";
-    }
-    return "";
-}
-
 int run_run(const ParsedOptions& options, CommandContext& ctx) {
     ModelSession session(options, ctx);
     syntax::Diagnostics& diags = session.diagnostics();
@@ -127,28 +118,14 @@ int run_run(const ParsedOptions& options, CommandContext& ctx) {
     bool file_ok = !observer.failed() && (!observer.opened() || writer->finish());
     if (!file_ok) diags.error("L040", {}, writer->error());
 
-    const solve::SimulationStats& st = result.stats;
-    ctx.out << fmt::format("{}: simulated {} .. {} s: {}\n", session.class_name(), sim.start_time,
-                           result.end_time, status_word(result.status));
+    ctx.out << run_headline(session.class_name(), sim.start_time, result);
     if (observer.opened() && file_ok)
         ctx.out << fmt::format("  result file:          {} ({} rows of {} variables)\n",
                                settings->output_file, writer->rows(),
                                columns.variables().size() + 1);
     else if (!observer.opened())
         ctx.out << "  result file:          not written (no row was computed)\n";
-    ctx.out << fmt::format("  steps:                {}\n", st.steps);
-    ctx.out << fmt::format("  residual evaluations: {}\n", st.residual_evaluations);
-    ctx.out << fmt::format("  Jacobian evaluations: {}\n", st.jacobian_evaluations);
-    ctx.out << fmt::format("  events:               {} state, {} time ({} iterations; {} without "
-                           "restarting the integrator)\n",
-                           st.state_events, st.time_events, st.event_iterations,
-                           st.continued_events);
-    if (st.noise_crossings > 0)
-        ctx.out << fmt::format("  crossings ignored:    {} (within rounding noise of zero)\n", st.noise_crossings);
-    if (!st.backend.empty()) ctx.out << fmt::format("  programs run on:      {}\n", st.backend);
-    ctx.out << fmt::format("  translation time:     {:.3f} s\n", translation_seconds);
-    ctx.out << fmt::format("  simulation time:      {:.3f} s (initialization {:.3f} s)\n",
-                           simulation_seconds, st.init_seconds);
+    print_run_figures(ctx.out, result.stats, translation_seconds, simulation_seconds);
 
     switch (result.status) {
     case solve::SimulationStatus::Finished:
@@ -193,18 +170,7 @@ Command run_command() {
         "error, 70 simulation failure, 74 result file not writable, 130 interrupted.";
     c.options = model_options();
     auto help_at = c.options.end() - 1;
-    std::vector<OptionSpec> own = {
-        {"start-time", 0, "T0", false, "simulation start time (s)"},
-        {"stop-time", 0, "T1", false, "simulation stop time (s)"},
-        {"output-interval", 0, "DT", false, "time between output rows (s)"},
-        {"intervals", 0, "N", false, "number of output intervals (N + 1 rows, plus events)"},
-        {"tolerance", 0, "TOL", false, "relative tolerance of the integration"},
-        {"output", 'o', "FILE", false, "result file, .mat or .csv (default <Class>_res.mat)"},
-        {"output-variable", 0, "REGEX", true, "write only variables whose names match"},
-        {"start-value", 0, "NAME=VALUE", true, "set a start value or a parameter's value"},
-        {"override", 0, "a=1,b=2", true, "OpenModelica-style settings and values", true},
-        {"backend", 0, "vm|jit", false, "how compiled programs run (default: jit if built)"},
-    };
+    std::vector<OptionSpec> own = simulation_options();
     c.options.insert(help_at, own.begin(), own.end());
     c.min_positional = 1;
     c.max_positional = 1;

@@ -201,4 +201,19 @@ std::string apply_value_overrides(flat::FlatModel& model, const std::vector<Valu
     return "";
 }
 
+std::vector<OptionSpec> simulation_options() {
+    return {
+        {"start-time", 0, "T0", false, "simulation start time (s)"},
+        {"stop-time", 0, "T1", false, "simulation stop time (s)"},
+        {"output-interval", 0, "DT", false, "time between output rows (s)"},
+        {"intervals", 0, "N", false, "number of output intervals (N + 1 rows, plus events)"},
+        {"tolerance", 0, "TOL", false, "relative tolerance of the integration"},
+        {"output", 'o', "FILE", false, "result file, .mat or .csv (default <Class>_res.mat)"},
+        {"output-variable", 0, "REGEX", true, "write only variables whose names match"},
+        {"start-value", 0, "NAME=VALUE", true, "set a start value or a parameter's value"},
+        {"override", 0, "a=1,b=2", true, "OpenModelica-style settings and values", true},
+        {"backend", 0, "vm|jit", false, "how compiled programs run (default: jit if built)"},
+    };
+}
+
 }  // namespace lbrm::cli

@@ -27,6 +27,9 @@ struct RunSettings {
     std::vector<ValueOverride> values;
 };
 
+/// The options read_run_settings() understands (`lbrm run`'s own and the REPL's `simulate`).
+std::vector<OptionSpec> simulation_options();
+
 /// Reads the options (with `experiment` as the defaults below them). A malformed or out-of-range
 /// value returns nullopt with `error` set (for L041).
 std::optional<RunSettings> read_run_settings(const ParsedOptions& options,
