@@ -99,10 +99,15 @@ lbrm_module(lbrm_solve DIRS runtime/solve DEPS lbrm_eval SUNDIALS::ida_shared
             SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixsparse_shared
             SUNDIALS::sunlinsolklu_shared)
 
-file(GLOB LBRM_CLI_SOURCES CONFIGURE_DEPENDS runtime/cli/*.cpp)
-list(FILTER LBRM_CLI_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+file(GLOB_RECURSE LBRM_CLI_SOURCES CONFIGURE_DEPENDS runtime/cli/*.cpp)
+list(FILTER LBRM_CLI_SOURCES EXCLUDE REGEX ".*/cli/main\\.cpp$")
 add_library(lbrm_cli STATIC ${LBRM_CLI_SOURCES} ${LBRM_STDLIB_CPP})
 target_link_libraries(lbrm_cli PUBLIC lbrm_lang lbrm_solve lbrm_results)
+# the REPL's line editing: libedit (BSD licensed; GNU readline would make the binary GPL)
+find_path(LIBEDIT_INCLUDE_DIR histedit.h REQUIRED)
+find_library(LIBEDIT_LIBRARY edit REQUIRED)
+target_include_directories(lbrm_cli PRIVATE ${LIBEDIT_INCLUDE_DIR})
+target_link_libraries(lbrm_cli PRIVATE ${LIBEDIT_LIBRARY})
 target_compile_definitions(lbrm_cli PRIVATE LBRM_VERSION="${PROJECT_VERSION}")
 
 add_executable(lbrm runtime/cli/main.cpp)

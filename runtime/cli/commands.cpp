@@ -3,7 +3,8 @@
 namespace lbrm::cli {
 
 const std::vector<Command>& commands() {
-    static const std::vector<Command> all = {check_command(), flatten_command(), run_command()};
+    static const std::vector<Command> all = {check_command(), flatten_command(), run_command(),
+                                              repl_command()};
     return all;
 }
 

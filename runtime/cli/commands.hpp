@@ -41,6 +41,7 @@ const Command* find_command(const std::string& name);
 Command check_command();
 Command flatten_command();
 Command run_command();
+Command repl_command();
 
 /// The options every model command shares: --class, --lib, --timings, --help.
 std::vector<OptionSpec> model_options();
