@@ -4,6 +4,8 @@
 #include "runtime/cli/exit_codes.hpp"
 #include "runtime/cli/model_input.hpp"
 
+#include "tests/unit/temp_dir.hpp"
+
 #include <doctest/doctest.h>
 
 #include <filesystem>
@@ -36,23 +38,8 @@ bool contains(const std::string& text, const std::string& part) {
     return text.find(part) != std::string::npos;
 }
 
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        std::random_device rd;
-        path = fs::temp_directory_path() / ("lbrm_cli_test_" + std::to_string(rd()));
-        fs::create_directories(path);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-    std::string write(const std::string& rel, const std::string& text) const {
-        fs::path p = path / rel;
-        fs::create_directories(p.parent_path());
-        std::ofstream(p, std::ios::binary) << text;
-        return p.string();
-    }
+struct TempDir : lbrm::test::TempDir {
+    TempDir() : lbrm::test::TempDir("cli_test") {}
 };
 
 // Chooses the class of `text` stored as `name`, the way `lbrm check` does.

@@ -3,6 +3,8 @@
 // that errors keep the session going.
 #include "runtime/cli/repl/repl_session.hpp"
 
+#include "tests/unit/temp_dir.hpp"
+
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -16,21 +18,8 @@ using namespace lbrm::cli;
 
 namespace {
 
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        std::random_device rd;
-        path = fs::temp_directory_path() / ("lbrm_repl_" + std::to_string(rd()));
-        fs::create_directories(path);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-    std::string write(const std::string& name, const std::string& text) const {
-        std::ofstream(path / name) << text;
-        return (path / name).string();
-    }
+struct TempDir : lbrm::test::TempDir {
+    TempDir() : lbrm::test::TempDir("repl_test") {}
 };
 
 /// A session with its output captured; `run` returns what one line printed.

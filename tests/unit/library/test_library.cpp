@@ -2,6 +2,8 @@
 // file-name checks, user files with `within`, and the L-coded diagnostics for bad paths.
 #include "lang/library/library.hpp"
 
+#include "tests/unit/temp_dir.hpp"
+
 #include <doctest/doctest.h>
 
 #include <filesystem>
@@ -14,24 +16,8 @@ using namespace lbrm;
 
 namespace {
 
-// A fresh temporary folder, removed at the end of the test.
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        std::random_device rd;
-        path = fs::temp_directory_path() / ("lbrm_lib_test_" + std::to_string(rd()));
-        fs::create_directories(path);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-    std::string write(const std::string& rel, const std::string& text) const {
-        fs::path p = path / rel;
-        fs::create_directories(p.parent_path());
-        std::ofstream(p, std::ios::binary) << text;
-        return p.string();
-    }
+struct TempDir : lbrm::test::TempDir {
+    TempDir() : lbrm::test::TempDir("lib_test") {}
 };
 
 struct Fixture {
