@@ -1,23 +1,26 @@
 #include "runtime/cli/result_columns.hpp"
 
 #include <cmath>
-#include <regex>
 #include <unordered_map>
 
 namespace lbrm::cli {
 
 using results::ResultVariable;
 
+NameFilter::NameFilter(const std::vector<std::string>& patterns) {
+    for (const std::string& p : patterns) filters_.emplace_back(p, std::regex::ECMAScript);
+}
+
+bool NameFilter::operator()(const std::string& name) const {
+    if (filters_.empty()) return true;
+    for (const std::regex& r : filters_)
+        if (std::regex_match(name, r)) return true;
+    return false;
+}
+
 ResultColumns::ResultColumns(const dae::Dae& dae, const std::vector<std::string>& patterns) {
     const dae::EquationSystem& sys = dae.system;
-    std::vector<std::regex> filters;
-    for (const std::string& p : patterns) filters.emplace_back(p, std::regex::ECMAScript);
-    auto wanted = [&](const std::string& name) {
-        if (filters.empty()) return true;
-        for (const std::regex& r : filters)
-            if (std::regex_match(name, r)) return true;
-        return false;
-    };
+    NameFilter wanted(patterns);
     std::unordered_map<std::int32_t, const dae::Alias*> alias_of;
     for (const dae::Alias& a : dae.aliases) alias_of.emplace(a.symbol, &a);
     std::unordered_map<std::int32_t, const expr::Value*> folded;

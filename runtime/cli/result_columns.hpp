@@ -7,11 +7,24 @@
 #include "runtime/results/result_writer.hpp"
 
 #include <cstdint>
+#include <regex>
 #include <span>
 #include <string>
 #include <vector>
 
 namespace lbrm::cli {
+
+/// The names `--output-variable` patterns choose: ECMAScript regular expressions, one of which
+/// must match the whole name; no pattern chooses every name. The constructor throws
+/// std::regex_error for a malformed pattern (read_run_settings checks them first).
+class NameFilter {
+public:
+    explicit NameFilter(const std::vector<std::string>& patterns);
+    bool operator()(const std::string& name) const;
+
+private:
+    std::vector<std::regex> filters_;
+};
 
 class ResultColumns {
 public:

@@ -43,6 +43,13 @@ std::optional<double> number_option(const ParsedOptions& o, const char* name,
     return v;
 }
 
+/// `--from T0`, `--to T1` and the command's own options.
+std::vector<OptionSpec> with_time_window(std::vector<OptionSpec> own) {
+    own.push_back({"from", 0, "T0", false, "from time T0"});
+    own.push_back({"to", 0, "T1", false, "up to time T1"});
+    return own;
+}
+
 }  // namespace
 
 bool ReplSession::cmd_simulate(const Args& args, const std::string&) {
@@ -199,11 +206,7 @@ bool ReplSession::cmd_print(const Args& args, const std::string&) {
 }
 
 bool ReplSession::cmd_values(const Args& args, const std::string&) {
-    std::vector<OptionSpec> specs = {
-        {"rows", 0, "N", false, "at most N rows"},
-        {"from", 0, "T0", false, "from time T0"},
-        {"to", 0, "T1", false, "up to time T1"},
-    };
+    std::vector<OptionSpec> specs = with_time_window({{"rows", 0, "N", false, "at most N rows"}});
     ParseResult parsed = parse_options(args, specs, 1, -1);
     if (parsed.error) {
         error("L031", parsed.error->message, "usage: values NAME... [--rows N] [--from T0] [--to T1]");
@@ -261,14 +264,12 @@ bool ReplSession::cmd_values(const Args& args, const std::string&) {
 }
 
 bool ReplSession::cmd_plot(const Args& args, const std::string&) {
-    std::vector<OptionSpec> specs = {
-        {"from", 0, "T0", false, "from time T0"},
-        {"to", 0, "T1", false, "up to time T1"},
+    std::vector<OptionSpec> specs = with_time_window({
         {"width", 0, "W", false, "characters per line"},
         {"height", 0, "H", false, "rows of the plot area"},
         {"ascii", 0, "", false, "ASCII markers"},
         {"unicode", 0, "", false, "braille dots"},
-    };
+    });
     ParseResult parsed = parse_options(args, specs, 1, -1);
     if (parsed.error) {
         error("L031", parsed.error->message,

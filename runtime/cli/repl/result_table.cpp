@@ -4,6 +4,7 @@
 #include "runtime/cli/progress_bar.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <regex>
 
 namespace lbrm::cli {
@@ -78,18 +79,13 @@ std::optional<double> ResultTable::value_at(const std::string& name, double t) c
 
 std::string ResultTable::save(const std::string& path,
                               const std::vector<std::string>& patterns) const {
-    std::vector<std::regex> filters;
+    std::optional<NameFilter> filter;
     try {
-        for (const std::string& p : patterns) filters.emplace_back(p, std::regex::ECMAScript);
+        filter.emplace(patterns);
     } catch (const std::regex_error& e) {
         return "invalid regular expression: " + std::string(e.what());
     }
-    auto wanted = [&](const std::string& name) {
-        if (filters.empty()) return true;
-        for (const std::regex& r : filters)
-            if (std::regex_match(name, r)) return true;
-        return false;
-    };
+    const NameFilter& wanted = *filter;
     // The file's columns: every chosen column with its own values (aliases written out, so a
     // subset never refers to a column it left out).
     std::vector<ResultVariable> out_vars;
