@@ -99,10 +99,14 @@ lbrm_module(lbrm_solve DIRS runtime/solve DEPS lbrm_eval SUNDIALS::ida_shared
             SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixsparse_shared
             SUNDIALS::sunlinsolklu_shared)
 
+# Robots as description tables: extracted from models, imported from URDF, exported (IK table,
+# URDF, VRML97, glTF), with their forward kinematics.
+lbrm_module(lbrm_robot DIRS runtime/robot DEPS lbrm_flatten Eigen3::Eigen fmt::fmt)
+
 file(GLOB_RECURSE LBRM_CLI_SOURCES CONFIGURE_DEPENDS runtime/cli/*.cpp)
 list(FILTER LBRM_CLI_SOURCES EXCLUDE REGEX ".*/cli/main\\.cpp$")
 add_library(lbrm_cli STATIC ${LBRM_CLI_SOURCES} ${LBRM_STDLIB_CPP})
-target_link_libraries(lbrm_cli PUBLIC lbrm_lang lbrm_solve lbrm_results)
+target_link_libraries(lbrm_cli PUBLIC lbrm_lang lbrm_solve lbrm_results lbrm_robot)
 # the REPL's line editing: libedit (BSD licensed; GNU readline would make the binary GPL)
 find_path(LIBEDIT_INCLUDE_DIR histedit.h REQUIRED)
 find_library(LIBEDIT_LIBRARY edit REQUIRED)
