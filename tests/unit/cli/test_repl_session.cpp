@@ -217,3 +217,36 @@ TEST_CASE("repl: completion of commands, classes, components and result variable
     CHECK(c.word_start == 4);
     CHECK(has(c.candidates, "sin"));
 }
+
+TEST_CASE("repl: each REPL diagnostic code is reported where it should be") {
+    TempDir dir;
+    std::string file = dir.write("decay.lbr", decay_model);
+    Repl r;
+    auto code_of = [&](const std::string& line) {
+        r.run(line);
+        std::string err = r.err.str();
+        std::size_t at = err.find("[L0");
+        return at == std::string::npos ? std::string("none") : err.substr(at + 1, 4);
+    };
+    CHECK(code_of("check") == "L050");
+    CHECK(code_of("use No.Such.Class") == "L051");
+    CHECK(code_of("load \"unclosed") == "L052");
+    CHECK(code_of("load") == "L053");
+    CHECK(code_of("help nothing") == "L054");
+    r.run("load " + file);
+    CHECK(code_of("set") == "L055");
+    CHECK(code_of("unset T") == "L056");
+    CHECK(code_of("eval") == "L057");
+    CHECK(code_of("print x") == "L060");
+    r.run("simulate");
+    CHECK(code_of("print y") == "L061");
+    CHECK(code_of("variables [") == "L062");
+    CHECK(code_of("print x at 5") == "L063");
+    CHECK(code_of("values x --from 7") == "L063");
+    CHECK(code_of("simulate --stop-tim 1") == "L031");
+    CHECK(code_of("simulate --stop-time -1") == "L041");
+    CHECK(code_of("save " + dir.file("out.txt")) == "L040");
+    dir.write("decay.lbr", "model Other\nend Other;\n");
+    CHECK(code_of("reload") == "L058");
+    CHECK(r.session.current_model().empty());
+}
