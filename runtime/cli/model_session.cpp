@@ -26,11 +26,16 @@ void ModelSession::mark(std::string name) {
     last_ = now;
 }
 
-std::optional<flat::FlatModel> ModelSession::flatten() {
+std::optional<std::string> ModelSession::load() {
     std::optional<std::string> cls = load_model(lib_, diags_, input_);
     mark("read+parse");
     if (!cls || diags_.has_errors()) return std::nullopt;
     class_name_ = *cls;
+    return cls;
+}
+
+std::optional<flat::FlatModel> ModelSession::flatten() {
+    if (!load()) return std::nullopt;
     std::optional<flat::FlatModel> model = flatten::flatten_class(lib_, class_name_, diags_);
     mark("flatten");
     if (diags_.has_errors()) return std::nullopt;

@@ -26,6 +26,8 @@ class ModelSession {
 public:
     ModelSession(const ParsedOptions& options, CommandContext& ctx);
 
+    /// Reads the file and chooses the class (its qualified name); nullopt after an error.
+    std::optional<std::string> load();
     /// Reads the file and flattens the chosen class; nullopt after an error (already rendered
     /// by finish()).
     std::optional<flat::FlatModel> flatten();
@@ -40,6 +42,7 @@ public:
     int finish_with(int exit_code);
 
     syntax::Diagnostics& diagnostics() { return diags_; }
+    library::Library& library() { return lib_; }
     /// Seconds since the session started.
     double elapsed() const;
 
