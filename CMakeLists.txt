@@ -102,6 +102,10 @@ lbrm_module(lbrm_solve DIRS runtime/solve DEPS lbrm_eval SUNDIALS::ida_shared
 # Robots as description tables: extracted from models, imported from URDF, exported (IK table,
 # URDF, VRML97, glTF), with their forward kinematics.
 lbrm_module(lbrm_robot DIRS runtime/robot DEPS lbrm_flatten Eigen3::Eigen fmt::fmt)
+# URDF import/export: liburdfdom (Debian: liburdfdom-dev), privately; its parser's log output
+# (console_bridge) is captured by runtime/robot/urdf_import.cpp.
+find_package(urdfdom REQUIRED)
+target_link_libraries(lbrm_robot PRIVATE urdfdom::urdfdom_model)
 
 file(GLOB_RECURSE LBRM_CLI_SOURCES CONFIGURE_DEPENDS runtime/cli/*.cpp)
 list(FILTER LBRM_CLI_SOURCES EXCLUDE REGEX ".*/cli/main\\.cpp$")

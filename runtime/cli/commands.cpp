@@ -4,7 +4,7 @@ namespace lbrm::cli {
 
 const std::vector<Command>& commands() {
     static const std::vector<Command> all = {check_command(), flatten_command(), run_command(),
-                                              repl_command()};
+                                              repl_command(), import_command()};
     return all;
 }
 

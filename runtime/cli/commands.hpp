@@ -42,6 +42,7 @@ Command check_command();
 Command flatten_command();
 Command run_command();
 Command repl_command();
+Command import_command();
 
 /// The options every model command shares: --class, --lib, --timings, --help.
 std::vector<OptionSpec> model_options();
