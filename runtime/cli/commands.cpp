@@ -4,7 +4,9 @@ namespace lbrm::cli {
 
 const std::vector<Command>& commands() {
     static const std::vector<Command> all = {check_command(), flatten_command(), run_command(),
-                                              repl_command(), import_command()};
+                                              repl_command(), fk_command(), export_command(),
+                                              import_command(), parts_command(),
+                                              assemble_command()};
     return all;
 }
 

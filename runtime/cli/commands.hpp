@@ -42,7 +42,11 @@ Command check_command();
 Command flatten_command();
 Command run_command();
 Command repl_command();
+Command fk_command();
+Command export_command();
 Command import_command();
+Command parts_command();
+Command assemble_command();
 
 /// The options every model command shares: --class, --lib, --timings, --help.
 std::vector<OptionSpec> model_options();

@@ -31,6 +31,24 @@ add_test(NAME robot.robotr3_fullrobot
                  --states 36 --output-interval 0.0004 --workdir ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(robot.robotr3_oneaxis robot.robotr3_fullrobot PROPERTIES LABELS robot TIMEOUT 300)
 
+# Forward kinematics of each robot example four ways: the model's own Mechanics equations
+# (simulated at t = 0 through the REPL), `lbrm fk`, and the IK tables of `lbrm export`
+# (ik-json, ik-csv), agreeing to 1e-12 at random joint angles.
+foreach(example lbr3/Lbr3Symmetric lbr3/Lbr3Asymmetric rokviss/Rokviss
+                iss_inspection/IssInspection satellite_capture/SatelliteCapture)
+    get_filename_component(robot_name ${example} NAME)
+    add_test(NAME robot.fk_consistency_${robot_name}
+             COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_fk_consistency.py
+                     $<TARGET_FILE:lbrm> ${PROJECT_SOURCE_DIR}/examples/${example}.lbr)
+    set_tests_properties(robot.fk_consistency_${robot_name} PROPERTIES LABELS robot TIMEOUT 300)
+endforeach()
+
+# `lbrm parts` and `lbrm assemble`: the LBR 3 from its parts list has the stdlib Lbr3's table and
+# runs; parts lists that do not fit are refused, naming the parts.
+add_test(NAME robot.assemble
+         COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_assemble.py $<TARGET_FILE:lbrm>)
+set_tests_properties(robot.assemble PROPERTIES LABELS robot TIMEOUT 300)
+
 # Optional: without KDL the cross-checks are left out; lbrm itself never needs it.
 find_package(orocos_kdl CONFIG QUIET)
 if(NOT orocos_kdl_FOUND)
