@@ -65,3 +65,30 @@ add_test(NAME robot.inverse_dynamics
          COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_inverse_dynamics.py
                  --kdl $<TARGET_FILE:kdl_inverse_dynamics> --lbrm $<TARGET_FILE:lbrm>)
 set_tests_properties(robot.inverse_dynamics PROPERTIES LABELS robot TIMEOUT 300)
+
+# lbrm import of the reference URDFs (issue 8): the model checks, and the forward kinematics of
+# the imported description and of the model's own equations agree with KDL's, built from the
+# same file by urdf_chain.py (the iiwa and the Panda branch, so their tips are named).
+add_executable(kdl_forward_kinematics kdl_forward_kinematics.cpp)
+target_include_directories(kdl_forward_kinematics PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(kdl_forward_kinematics PRIVATE ${orocos_kdl_LIBRARIES} Eigen3::Eigen)
+add_executable(urdf_import_fk urdf_import_fk.cpp)
+target_link_libraries(urdf_import_fk PRIVATE lbrm_robot)
+foreach(spec "iiwa14|lbr_iiwa_14_r820.urdf|tool0"
+             "gen3|kinova_gen3_7dof_GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf|"
+             "panda|panda_from_pardi_trac_ik_standalone.urdf|panda_link8")
+    string(REPLACE "|" ";" spec "${spec}")
+    list(GET spec 0 robot_name)
+    list(GET spec 1 urdf_file)
+    list(GET spec 2 tip)
+    set(tip_args)
+    if(tip)
+        set(tip_args --tip ${tip})
+    endif()
+    add_test(NAME robot.urdf_import_${robot_name}
+             COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_urdf_import.py
+                     --lbrm $<TARGET_FILE:lbrm> --kdl-fk $<TARGET_FILE:kdl_forward_kinematics>
+                     --import-fk $<TARGET_FILE:urdf_import_fk> --urdf ${robots}/${urdf_file}
+                     ${tip_args} --workdir ${CMAKE_CURRENT_BINARY_DIR}/urdf_import)
+    set_tests_properties(robot.urdf_import_${robot_name} PROPERTIES LABELS robot TIMEOUT 300)
+endforeach()
