@@ -21,12 +21,13 @@ namespace lbrm::cli {
 namespace {
 
 void report(CommandContext& ctx, syntax::Severity severity, const std::string& code,
-            const std::string& message) {
+            const std::string& message, const std::string& note = "") {
     syntax::SourceManager no_sources;
     syntax::Diagnostic d;
     d.severity = severity;
     d.code = code;
     d.message = message;
+    if (!note.empty()) d.notes.push_back({{}, note});
     syntax::Diagnostics::render_one(ctx.err, no_sources, d);
 }
 
@@ -39,7 +40,10 @@ int run_import(const ParsedOptions& options, CommandContext& ctx) {
 
     robot::ImportResult imported = robot::read_urdf(path, opts);
     if (!imported.robot) {
-        report(ctx, syntax::Severity::Error, imported.code, imported.error);
+        const bool choose_tip = imported.code == robot::urdf_chain_code && opts.tip.empty() &&
+                                imported.error.find("branches") != std::string::npos;
+        report(ctx, syntax::Severity::Error, imported.code, imported.error,
+               choose_tip ? "name the tip with `--tip LINK`" : "");
         return exit_model;
     }
     for (const std::string& w : imported.warnings)

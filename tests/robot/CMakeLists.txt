@@ -92,3 +92,8 @@ foreach(spec "iiwa14|lbr_iiwa_14_r820.urdf|tool0"
                      ${tip_args} --workdir ${CMAKE_CURRENT_BINARY_DIR}/urdf_import)
     set_tests_properties(robot.urdf_import_${robot_name} PROPERTIES LABELS robot TIMEOUT 300)
 endforeach()
+add_test(NAME robot.urdf_import_cli
+         COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_import_cli.py
+                 --lbrm $<TARGET_FILE:lbrm> --robots ${robots}
+                 --workdir ${CMAKE_CURRENT_BINARY_DIR}/urdf_import_cli)
+set_tests_properties(robot.urdf_import_cli PROPERTIES LABELS robot TIMEOUT 60)
