@@ -68,7 +68,8 @@ set_tests_properties(robot.inverse_dynamics PROPERTIES LABELS robot TIMEOUT 300)
 
 # lbrm import of the reference URDFs (issue 8): the model checks, and the forward kinematics of
 # the imported description and of the model's own equations agree with KDL's, built from the
-# same file by urdf_chain.py (the iiwa and the Panda branch, so their tips are named).
+# same file by urdf_chain.py (the iiwa and the Panda branch, so their tips are named); the
+# description exported back to URDF has KDL's forward and inverse dynamics of the original.
 add_executable(kdl_forward_kinematics kdl_forward_kinematics.cpp)
 target_include_directories(kdl_forward_kinematics PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(kdl_forward_kinematics PRIVATE ${orocos_kdl_LIBRARIES} Eigen3::Eigen)
@@ -88,6 +89,7 @@ foreach(spec "iiwa14|lbr_iiwa_14_r820.urdf|tool0"
     add_test(NAME robot.urdf_import_${robot_name}
              COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_urdf_import.py
                      --lbrm $<TARGET_FILE:lbrm> --kdl-fk $<TARGET_FILE:kdl_forward_kinematics>
+                     --kdl-id $<TARGET_FILE:kdl_inverse_dynamics>
                      --import-fk $<TARGET_FILE:urdf_import_fk> --urdf ${robots}/${urdf_file}
                      ${tip_args} --workdir ${CMAKE_CURRENT_BINARY_DIR}/urdf_import)
     set_tests_properties(robot.urdf_import_${robot_name} PROPERTIES LABELS robot TIMEOUT 300)

@@ -12,12 +12,17 @@ For one URDF (and its tip link):
      ChainFkSolverPos_recursive on urdf_chain.py's chain file (kdl_forward_kinematics) at 100
      random joint vectors within the limits: every joint frame's origin and the flange pose,
      position error <= 1e-12 m, rotation error max |R1 - R2| <= 1e-12;
-  4. the model itself: `lbrm run` for a nanosecond with q_start set, the flange frame
+  4. the description written back as URDF (urdf_export) and read by urdf_chain.py into KDL:
+     its flange pose at the same joint vectors against the original KDL chain's, to 1e-12,
+     and its inverse dynamics (kdl_inverse_dynamics: recursive Newton-Euler with gravity) at
+     random q, qd, qdd against the original's, to 1e-11 relative: the mass properties as
+     imported (fixed links merged, inertias turned into the joint frames) are the URDF's;
+  5. the model itself: `lbrm run` for a nanosecond with q_start set, the flange frame
      (arm.frame_b.r_0, arm.frame_b.R.T) of the first result row, which the Mechanics equations
      compute, against KDL at q_start to 1e-9, for a few of the joint vectors.
 
-Usage: test_urdf_import.py --lbrm LBRM --kdl-fk KDL_FK --import-fk IMPORT_FK --urdf URDF
-                           [--tip LINK] --workdir DIR [--runs N]
+Usage: test_urdf_import.py --lbrm LBRM --kdl-fk KDL_FK --kdl-id KDL_ID --import-fk IMPORT_FK
+                           --urdf URDF [--tip LINK] --workdir DIR [--runs N]
 """
 import argparse
 import csv
@@ -72,6 +77,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--lbrm", required=True)
     ap.add_argument("--kdl-fk", required=True)
+    ap.add_argument("--kdl-id", required=True)
     ap.add_argument("--import-fk", required=True)
     ap.add_argument("--urdf", required=True)
     ap.add_argument("--tip")
@@ -129,7 +135,8 @@ def main():
     with open(rows_path, "w", encoding="utf-8") as f:
         f.write("".join(" ".join(map(repr, q)) + "\n" for q in qs))
     kdl = run([args.kdl_fk, chain_path, rows_path])
-    ours = run([args.import_fk, urdf, *tip, rows_path])
+    exported = os.path.join(args.workdir, stem + "_exported.urdf")
+    ours = run([args.import_fk, urdf, *tip, "--export-urdf", exported, rows_path])
     for name, p in (("kdl_forward_kinematics", kdl), ("urdf_import_fk", ours)):
         if p.returncode != 0:
             fail(f"{name}: exit {p.returncode}\n{p.stderr}")
@@ -146,7 +153,43 @@ def main():
     if not (position <= FK_TOL and rotation <= FK_TOL):
         fail(f"FK differs from KDL by more than {FK_TOL}")
 
-    # 4. the model's own equations at t = 0
+    # 4. the exported URDF, read independently
+    chain_back = urdf_chain.read_chain(exported, base="base_link", tip="flange")
+    back_path = os.path.join(args.workdir, stem + "_exported.chain")
+    with open(back_path, "w", encoding="utf-8") as f:
+        f.write(urdf_chain.chain_text(chain_back))
+    back = run([args.kdl_fk, back_path, rows_path])
+    if back.returncode != 0:
+        fail(f"kdl_forward_kinematics on the exported URDF: exit {back.returncode}\n{back.stderr}")
+    c = np.array(rows_of(back.stdout))
+    if c.shape != a.shape:
+        fail(f"the exported URDF gives rows of shape {c.shape}, the original {a.shape}")
+    export_error = np.abs(c[:, 3 * n:] - a[:, 3 * n:]).max()
+    joints_error = np.abs(c[:, :3 * n] - a[:, :3 * n]).max()
+    print(f"{stem}: exported URDF in KDL against the original: max flange error {export_error:.3g}, "
+          f"max joint origin error {joints_error:.3g}")
+    if not (export_error <= FK_TOL and joints_error <= FK_TOL):
+        fail(f"the exported URDF differs from the original by more than {FK_TOL}")
+
+    id_rows = [q + [rng.uniform(-1, 1) for _ in range(2 * n)] for q in qs]
+    id_path = os.path.join(args.workdir, stem + ".qqdqdd")
+    with open(id_path, "w", encoding="utf-8") as f:
+        f.write("".join(" ".join(map(repr, r)) + "\n" for r in id_rows))
+    tau = [run([args.kdl_id, path, id_path]) for path in (chain_path, back_path)]
+    for p in tau:
+        if p.returncode != 0:
+            fail(f"kdl_inverse_dynamics: exit {p.returncode}\n{p.stderr}")
+    t_orig, t_back = np.array(rows_of(tau[0].stdout)), np.array(rows_of(tau[1].stdout))
+    if t_orig.shape != (len(qs), n) or t_back.shape != t_orig.shape:
+        fail(f"inverse dynamics rows of shapes {t_orig.shape}, {t_back.shape}")
+    scale = max(1.0, np.abs(t_orig).max())
+    tau_error = np.abs(t_orig - t_back).max()
+    print(f"{stem}: inverse dynamics (KDL) of the exported URDF against the original: max torque "
+          f"error {tau_error:.3g} N.m (largest torque {scale:.3g} N.m)")
+    if not tau_error <= 1e-11 * scale:
+        fail("the exported URDF's mass properties differ from the original's")
+
+    # 5. the model's own equations at t = 0
     worst = 0.0
     for k in range(args.runs):
         q = qs[k]

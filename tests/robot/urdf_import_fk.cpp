@@ -1,12 +1,14 @@
 // lbrm's side of the URDF import check: the RobotDescription that `lbrm import` builds
 // (runtime/robot/urdf_import) and its forward kinematics (robot_description.hpp).
 //
-//   urdf_import_fk URDF [--base LINK] [--tip LINK] [ROWS]
+//   urdf_import_fk URDF [--base LINK] [--tip LINK] [--export-urdf FILE] [ROWS]
 //
 // Reads rows of joint values (the file ROWS, else stdin) and prints per row, as
 // kdl_forward_kinematics does, with %.17g: the origin of each joint's output frame, then the
-// flange: x y z and the rotation matrix row by row. Exit 64 on a usage error, 65 when the URDF
-// does not import or a row is malformed.
+// flange: x y z and the rotation matrix row by row. --export-urdf also writes the imported
+// description back as URDF (runtime/robot/urdf_export), for KDL to read. Exit 64 on a usage
+// error, 65 when the URDF does not import or a row is malformed, 74 when FILE is not writable.
+#include "runtime/robot/urdf_export.hpp"
 #include "runtime/robot/urdf_import.hpp"
 
 #include <cstdio>
@@ -18,26 +20,36 @@
 #include <vector>
 
 int main(int argc, char** argv) {
-    std::string urdf, rows_path;
+    std::string urdf, rows_path, export_path;
     lbrm::robot::ImportOptions opts;
     for (int i = 1; i < argc; ++i) {
         std::string arg = argv[i];
         if ((arg == "--base" || arg == "--tip") && i + 1 < argc)
             (arg == "--base" ? opts.base : opts.tip) = argv[++i];
+        else if (arg == "--export-urdf" && i + 1 < argc)
+            export_path = argv[++i];
         else if (!arg.empty() && arg[0] == '-') {
-            std::fprintf(stderr, "usage: urdf_import_fk URDF [--base LINK] [--tip LINK] [ROWS]\n");
+            std::fprintf(stderr, "usage: urdf_import_fk URDF [--base LINK] [--tip LINK] [--export-urdf FILE] [ROWS]\n");
             return 64;
         } else if (urdf.empty()) urdf = arg;
         else rows_path = arg;
     }
     if (urdf.empty()) {
-        std::fprintf(stderr, "usage: urdf_import_fk URDF [--base LINK] [--tip LINK] [ROWS]\n");
+        std::fprintf(stderr, "usage: urdf_import_fk URDF [--base LINK] [--tip LINK] [--export-urdf FILE] [ROWS]\n");
         return 64;
     }
     lbrm::robot::ImportResult r = lbrm::robot::read_urdf(urdf, opts);
     if (!r.robot) {
         std::fprintf(stderr, "urdf_import_fk: error: %s [%s]\n", r.error.c_str(), r.code.c_str());
         return 65;
+    }
+    if (!export_path.empty()) {
+        std::ofstream out(export_path);
+        out << lbrm::robot::write_urdf(*r.robot);
+        if (!out.flush()) {
+            std::fprintf(stderr, "urdf_import_fk: error: cannot write %s\n", export_path.c_str());
+            return 74;
+        }
     }
     std::ifstream file;
     if (!rows_path.empty()) {
