@@ -375,3 +375,21 @@ TEST_CASE("urdf: the lbr model writer") {
     CHECK(model_identifier("7dof") == "R7dof");
     CHECK(model_identifier("") == "Robot");
 }
+
+TEST_CASE("urdf: a mimic joint on the chain is imported as an independent joint, with a warning") {
+    ImportResult r = import_text(urdf(
+        "<link name=\"a\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" "
+        "iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>"
+        "<link name=\"b\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" "
+        "iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>"
+        "<link name=\"c\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" "
+        "iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>"
+        "<joint name=\"j1\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/></joint>"
+        "<joint name=\"j2\" type=\"continuous\"><parent link=\"b\"/><child link=\"c\"/>"
+        "<mimic joint=\"j1\" multiplier=\"2\"/></joint>"));
+    REQUIRE(r.robot);
+    CHECK(r.robot->dof() == 2);
+    REQUIRE(r.warnings.size() == 1);
+    CHECK(r.warnings[0] == "test.urdf: mimic joints `j2` (of `j1`) are imported as independent "
+                           "joints");
+}
