@@ -17,7 +17,9 @@ For one URDF (and its tip link):
      and its inverse dynamics (kdl_inverse_dynamics: recursive Newton-Euler with gravity) at
      random q, qd, qdd against the original's, to 1e-11 relative: the mass properties as
      imported (fixed links merged, inertias turned into the joint frames) are the URDF's;
-  5. the model itself: `lbrm run` for a nanosecond with q_start set, the flange frame
+  5. `lbrm fk` on the written model (the description read back from its parameters) against
+     KDL at 10 of the joint vectors, to 1e-12;
+  6. the model itself: `lbrm run` for a nanosecond with q_start set, the flange frame
      (arm.frame_b.r_0, arm.frame_b.R.T) of the first result row, which the Mechanics equations
      compute, against KDL at q_start to 1e-9, for a few of the joint vectors.
 
@@ -189,7 +191,29 @@ def main():
     if not tau_error <= 1e-11 * scale:
         fail("the exported URDF's mass properties differ from the original's")
 
-    # 5. the model's own equations at t = 0
+    # 5. lbrm fk on the written model
+    fk_error = 0.0
+    for k in range(10):
+        p = run([args.lbrm, "fk", lbr, "--q", ",".join(map(repr, qs[k]))])
+        if p.returncode != 0:
+            fail(f"lbrm fk {lbr}: exit {p.returncode}\n{p.stderr}")
+        values = {}
+        for line in p.stdout.splitlines():
+            label, _, numbers = line.partition(":")
+            if label.startswith("flange "):
+                values[label] = list(map(float, numbers.split()))
+        try:
+            pose = values["flange position"] + sum(
+                (values[f"flange rotation row {i}"] for i in (1, 2, 3)), [])
+        except KeyError as e:
+            fail(f"lbrm fk printed no {e}:\n{p.stdout}")
+        fk_error = max(fk_error, np.abs(np.array(pose) - a[k, 3 * n:]).max())
+    print(f"{stem}: lbrm fk of the written model against KDL at 10 joint vectors: max error "
+          f"{fk_error:.3g}")
+    if not fk_error <= FK_TOL:
+        fail(f"lbrm fk differs from KDL by more than {FK_TOL}")
+
+    # 6. the model's own equations at t = 0
     worst = 0.0
     for k in range(args.runs):
         q = qs[k]
