@@ -1,5 +1,6 @@
 // The flattening driver: class name -> flat model (flatten.hpp), and the balance check (4.7).
 #include "lang/flatten/flattener.hpp"
+#include "lang/syntax/parser.hpp"
 
 #include "lang/expr/builder.hpp"
 #include "lang/expr/scalarize.hpp"
@@ -564,6 +565,28 @@ std::vector<std::optional<expr::Value>> evaluate_in_class(
     if (!f.prepare(class_name)) return values;
     for (std::size_t i = 0; i < exprs.size(); ++i) values[i] = f.evaluate_in_root(*exprs[i]);
     if (enums) *enums = f.model.enums;
+    return values;
+}
+
+std::vector<std::optional<expr::Value>> evaluate_texts_in_class(
+    library::Library& lib, std::string_view class_name, const std::vector<std::string>& texts,
+    const std::string& origin, syntax::Diagnostics& diags, std::vector<flat::EnumType>* enums) {
+    std::vector<ast::ExprPtr> parsed;  // kept alive while evaluated
+    std::vector<const ast::Expr*> exprs;
+    std::vector<std::size_t> slot;  // parsed expression -> its text
+    for (std::size_t i = 0; i < texts.size(); ++i) {
+        std::uint32_t file = lib.sources().add(origin, texts[i]);
+        if (ast::ExprPtr e = syntax::parse_expression(lib.sources(), file, diags)) {
+            parsed.push_back(e);
+            exprs.push_back(e.get());
+            slot.push_back(i);
+        }
+    }
+    std::vector<std::optional<expr::Value>> values(texts.size());
+    if (exprs.empty()) return values;
+    std::vector<std::optional<expr::Value>> found =
+        evaluate_in_class(lib, class_name, exprs, diags, enums);
+    for (std::size_t k = 0; k < found.size(); ++k) values[slot[k]] = std::move(found[k]);
     return values;
 }
 

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -37,6 +38,13 @@ std::optional<flat::FlatModel> flatten_class(library::Library& lib, std::string_
 std::vector<std::optional<expr::Value>> evaluate_in_class(
     library::Library& lib, std::string_view class_name, const std::vector<const ast::Expr*>& exprs,
     syntax::Diagnostics& diags, std::vector<flat::EnumType>* enums = nullptr);
+
+/// evaluate_in_class for expressions given as text (each parsed as a source of its own, named
+/// `origin` in messages); an entry that does not parse is nullopt, its error reported.
+std::vector<std::optional<expr::Value>> evaluate_texts_in_class(
+    library::Library& lib, std::string_view class_name, const std::vector<std::string>& texts,
+    const std::string& origin, syntax::Diagnostics& diags,
+    std::vector<flat::EnumType>* enums = nullptr);
 
 /// Instantiates the class and evaluates what it needs to (sizes, conditions, structural
 /// parameters) without its equations: a quick check of a modification. false after an error.

@@ -1,9 +1,6 @@
 #include "runtime/robot/kit_catalog.hpp"
 
-#include "lang/expr/value.hpp"
-#include "lang/flatten/flatten.hpp"
-#include "lang/sema/class_tree.hpp"
-#include "lang/syntax/parser.hpp"
+#include "runtime/robot/class_query.hpp"
 
 #include <fmt/format.h>
 
@@ -11,30 +8,12 @@ namespace lbrm::robot {
 
 namespace {
 
-bool extends_class(const sema::ClassNode* node, const std::string& target, int depth = 0) {
-    if (!node || depth > 50) return false;
-    if (node->name == target) return true;
-    for (const sema::ClassNode* b : node->bases)
-        if (extends_class(b, target, depth + 1)) return true;
-    return false;
-}
-
-/// The values of `names` in class `cls`, evaluated as flattening does (quietly: a part without
-/// one of them keeps the default of KitPart).
+/// The values of `names` in part `cls` (quietly: a part without one keeps KitPart's default).
 std::vector<std::optional<expr::Value>> values_of(library::Library& lib, const std::string& cls,
                                                   const std::vector<std::string>& names,
                                                   std::vector<flat::EnumType>& enums) {
     syntax::Diagnostics quiet(lib.sources());
-    std::vector<ast::ExprPtr> keep;
-    std::vector<const ast::Expr*> exprs;
-    for (const std::string& n : names) {
-        std::uint32_t file = lib.sources().add("<kit>", n);
-        ast::ExprPtr e = syntax::parse_expression(lib.sources(), file, quiet);
-        if (!e) return std::vector<std::optional<expr::Value>>(names.size());
-        keep.push_back(e);
-        exprs.push_back(e.get());
-    }
-    return flatten::evaluate_in_class(lib, cls, exprs, quiet, &enums);
+    return parameter_values(lib, cls, "", names, quiet, &enums);
 }
 
 std::string literal_name(const expr::Value& v, const std::vector<flat::EnumType>& enums) {

@@ -1,9 +1,6 @@
 #include "runtime/robot/model_robot.hpp"
 
-#include "lang/expr/value.hpp"
-#include "lang/flatten/flatten.hpp"
-#include "lang/sema/class_tree.hpp"
-#include "lang/syntax/parser.hpp"
+#include "runtime/robot/class_query.hpp"
 
 #include <fmt/format.h>
 
@@ -12,33 +9,6 @@
 namespace lbrm::robot {
 
 namespace {
-
-bool extends_class(const sema::ClassNode* node, const std::string& target, int depth = 0) {
-    if (!node || depth > 50) return false;
-    if (node->name == target) return true;
-    for (const sema::ClassNode* b : node->bases)
-        if (extends_class(b, target, depth + 1)) return true;
-    return false;
-}
-
-/// The values of `names` (prefixed by the arm's path) in class `class_name`; nullopt entries
-/// for names the class does not have (reported into `quiet` only).
-std::vector<std::optional<expr::Value>> values_of(library::Library& lib,
-                                                  const std::string& class_name,
-                                                  const std::string& prefix,
-                                                  const std::vector<std::string>& names,
-                                                  syntax::Diagnostics& diags) {
-    std::vector<ast::ExprPtr> parsed;
-    std::vector<const ast::Expr*> exprs;
-    for (const std::string& n : names) {
-        std::uint32_t file = lib.sources().add("<robot>", prefix + n);
-        ast::ExprPtr e = syntax::parse_expression(lib.sources(), file, diags);
-        if (!e) return std::vector<std::optional<expr::Value>>(names.size());
-        parsed.push_back(e);
-        exprs.push_back(e.get());
-    }
-    return flatten::evaluate_in_class(lib, class_name, exprs, diags);
-}
 
 /// Element (i, j, k) of a value of shape `dims` as a double (row-major).
 double at(const expr::Value& v, std::int64_t flat) { return v.as_real(flat); }
@@ -87,7 +57,7 @@ std::optional<RobotDescription> describe_arm(library::Library& lib, syntax::Diag
                                              const std::string& path, std::string& error) {
     std::string prefix = path.empty() ? "" : path + ".";
     std::vector<std::optional<expr::Value>> v =
-        values_of(lib, class_name, prefix,
+        parameter_values(lib, class_name, prefix,
                   {"n", "jointType", "r_base", "R_base", "r", "R", "m", "r_CM", "I"}, diags);
     for (std::size_t i = 0; i < v.size(); ++i)
         if (!v[i]) {
@@ -113,7 +83,7 @@ std::optional<RobotDescription> describe_arm(library::Library& lib, syntax::Diag
     // limits of a DrivenArm, if it is one (a SerialArm alone has none: those stay empty)
     syntax::Diagnostics quiet(lib.sources());
     std::vector<std::optional<expr::Value>> limits =
-        values_of(lib, class_name, prefix, {"phi_max", "w_max", "tau_max"}, quiet);
+        parameter_values(lib, class_name, prefix, {"phi_max", "w_max", "tau_max"}, quiet);
     for (std::int64_t i = 0; i < n; ++i) {
         Joint j;
         j.name = fmt::format("{}joint[{}]", prefix, i + 1);

@@ -326,24 +326,12 @@ bool ReplSession::cmd_eval(const Args&, const std::string& rest) {
 
 std::vector<std::optional<std::string>> ReplSession::value_texts(
     const std::vector<std::string>& texts, syntax::Diagnostics& diags) {
-    std::vector<ast::ExprPtr> parsed;
-    std::vector<const ast::Expr*> exprs;
-    std::vector<std::size_t> slot;  // parsed expression -> its text
-    for (std::size_t i = 0; i < texts.size(); ++i) {
-        std::uint32_t file = ws_->sources.add("<input>", texts[i]);
-        ast::ExprPtr e = syntax::parse_expression(ws_->sources, file, diags);
-        if (!e) continue;
-        parsed.push_back(e);
-        exprs.push_back(e.get());
-        slot.push_back(i);
-    }
-    std::vector<std::optional<std::string>> values(texts.size());
-    if (exprs.empty()) return values;
     std::vector<flat::EnumType> enums;
-    std::vector<std::optional<expr::Value>> found =
-        flatten::evaluate_in_class(ws_->lib, scope_class(), exprs, diags, &enums);
+    std::vector<std::optional<expr::Value>> found = flatten::evaluate_texts_in_class(
+        ws_->lib, scope_class(), texts, "<input>", diags, &enums);
+    std::vector<std::optional<std::string>> values(texts.size());
     for (std::size_t k = 0; k < found.size(); ++k)
-        if (found[k]) values[slot[k]] = expr::to_string(*found[k], &enums);
+        if (found[k]) values[k] = expr::to_string(*found[k], &enums);
     return values;
 }
 
