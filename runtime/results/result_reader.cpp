@@ -5,8 +5,8 @@
 #include <cerrno>
 #include <charconv>
 #include <cstdint>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 
 namespace lbrm::results {
@@ -54,13 +54,19 @@ struct Matrix {
     double at(std::size_t r, std::size_t c) const {
         const char* p = data + (c * rows + r) * element_size();
         switch (precision) {
-        case 0: { double x; std::memcpy(&x, p, 8); return x; }
-        case 1: { float x; std::memcpy(&x, p, 4); return x; }
-        case 2: { std::int32_t x; std::memcpy(&x, p, 4); return x; }
-        case 3: { std::int16_t x; std::memcpy(&x, p, 2); return x; }
-        case 4: { std::uint16_t x; std::memcpy(&x, p, 2); return x; }
+        case 0: return load<double>(p);
+        case 1: return load<float>(p);
+        case 2: return load<std::int32_t>(p);
+        case 3: return load<std::int16_t>(p);
+        case 4: return load<std::uint16_t>(p);
         default: return static_cast<std::uint8_t>(*p);
         }
+    }
+    template <typename T>
+    static double load(const char* p) {
+        T x;
+        std::memcpy(&x, p, sizeof x);
+        return static_cast<double>(x);
     }
     /// Column `c` of a text matrix, trailing NULs and blanks dropped.
     std::string column_text(std::size_t c) const {
@@ -93,8 +99,8 @@ bool read_matrix(const std::string& bytes, std::size_t& at, Matrix& m, std::stri
     const std::int32_t type = h[0];
     if (type < 0 || type >= 1000 || (type / 100) % 10 != 0 || (type % 10) > 1 ||
         (type / 10) % 10 > 5) {
-        error = "type code " + std::to_string(type) +
-                " at byte " + std::to_string(at) + " is not a little-endian MAT v4 matrix";
+        error = "type code " + std::to_string(type) + " at byte " + std::to_string(at) +
+                " is not a little-endian MAT v4 matrix";
         return false;
     }
     if (h[1] < 0 || h[2] < 0 || h[4] < 1) {
@@ -156,8 +162,8 @@ std::optional<ResultData> parse_mat_results(const std::string& bytes, const std:
         if (m[i].name != order[i]) {
             fail(error, path,
                  std::string(i == 0 ? "not a result file: " : "") + "matrix " +
-                     std::to_string(i + 1) + " is `" + m[i].name + "`, the trajectory layout has `" +
-                     order[i] + "` there");
+                     std::to_string(i + 1) + " is `" + m[i].name +
+                     "`, the trajectory layout has `" + order[i] + "` there");
             return std::nullopt;
         }
     }
@@ -168,8 +174,9 @@ std::optional<ResultData> parse_mat_results(const std::string& bytes, const std:
         return std::nullopt;
     }
     if (aclass.row_text(3) != "binTrans") {
-        fail(error, path, "Aclass says `" + aclass.row_text(3) +
-                              "`; only the transposed layout `binTrans` is read");
+        fail(error, path,
+             "Aclass says `" + aclass.row_text(3) +
+                 "`; only the transposed layout `binTrans` is read");
         return std::nullopt;
     }
     const std::size_t n = name.cols;
@@ -229,9 +236,9 @@ std::optional<ResultData> parse_mat_results(const std::string& bytes, const std:
             ok = false;
         }
         if (!ok) {
-            fail(error, path, "dataInfo of `" + r.names.back() + "` names block " +
-                                  std::to_string(block) + " column " + std::to_string(column) +
-                                  ", which the file does not have");
+            fail(error, path,
+                 "dataInfo of `" + r.names.back() + "` names block " + std::to_string(block) +
+                     " column " + std::to_string(column) + ", which the file does not have");
             return std::nullopt;
         }
         r.sources.push_back(s);
@@ -362,7 +369,8 @@ std::optional<ResultData> parse_csv_results(const std::string& text, const std::
 std::optional<ResultData> read_results(const std::string& path, std::string& error) {
     // `<path>.tmp` is what a killed run leaves: a readable file of the same format
     std::string name = path;
-    if (name.size() > 8 && name.compare(name.size() - 4, 4, ".tmp") == 0) name.resize(name.size() - 4);
+    if (name.size() > 8 && name.compare(name.size() - 4, 4, ".tmp") == 0)
+        name.resize(name.size() - 4);
     auto ends_with = [&](const char* tail) {
         std::size_t n = std::strlen(tail);
         return name.size() >= n && name.compare(name.size() - n, n, tail) == 0;

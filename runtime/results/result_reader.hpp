@@ -28,10 +28,10 @@ struct ResultData {
         double sign = 1;        ///< -1 for a negated alias
     };
 
-    std::vector<std::string> names;         ///< every variable in file order, "time" first
-    std::vector<std::string> descriptions;  ///< parallel to names (empty strings for CSV)
-    std::vector<double> times;              ///< one per instant; an event's time twice
-    std::vector<Source> sources;            ///< parallel to names
+    std::vector<std::string> names;            ///< every variable in file order, "time" first
+    std::vector<std::string> descriptions;     ///< parallel to names (empty strings for CSV)
+    std::vector<double> times;                 ///< one per instant; an event's time twice
+    std::vector<Source> sources;               ///< parallel to names
     std::vector<std::vector<double>> varying;  ///< columns of values, one value per instant
     std::vector<double> constants;
 

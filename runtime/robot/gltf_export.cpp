@@ -46,8 +46,8 @@ Mesh cylinder(double radius, double length) {
         for (int k = 0; k < kSegments; ++k) {
             double a = 2 * std::numbers::pi * k / kSegments;
             Eigen::Vector3d radial(std::cos(a), std::sin(a), 0);
-            std::uint32_t v = m.vertex(radius * radial + Eigen::Vector3d(0, 0, z),
-                                       normal ? *normal : radial);
+            std::uint32_t v =
+                m.vertex(radius * radial + Eigen::Vector3d(0, 0, z), normal ? *normal : radial);
             if (k == 0) first = v;
         }
         return first;
@@ -174,8 +174,8 @@ public:
     /// Appends `data` to the buffer (4-byte aligned) as a new buffer view; returns its index.
     int buffer_view(const void* data, std::size_t bytes, int target) {
         bin_.resize((bin_.size() + 3) / 4 * 4, '\0');
-        std::string view = fmt::format("{{\"buffer\":0,\"byteOffset\":{},\"byteLength\":{}",
-                                       bin_.size(), bytes);
+        std::string view =
+            fmt::format("{{\"buffer\":0,\"byteOffset\":{},\"byteLength\":{}", bin_.size(), bytes);
         if (target != 0) view += fmt::format(",\"target\":{}", target);
         buffer_views_.push_back(view + "}");
         bin_.append(static_cast<const char*>(data), bytes);
@@ -187,9 +187,9 @@ public:
                        bool bounds) {
         int view = buffer_view(values.data(), values.size() * sizeof(float), target);
         std::size_t count = values.size() / static_cast<std::size_t>(width);
-        std::string a = fmt::format(
-            "{{\"bufferView\":{},\"componentType\":{},\"count\":{},\"type\":\"{}\"", view, kFloat,
-            count, type);
+        std::string a =
+            fmt::format("{{\"bufferView\":{},\"componentType\":{},\"count\":{},\"type\":\"{}\"",
+                        view, kFloat, count, type);
         if (bounds) {
             // the validator compares min/max with the float32 data: write the floats' values
             std::vector<float> lo(width, std::numeric_limits<float>::infinity()),
@@ -263,10 +263,10 @@ Node make_node(std::string name, const Eigen::Isometry3d& T) {
 
 std::string node_json(const Node& n) {
     const Eigen::Quaterniond& r = n.rotation;
-    std::string s = fmt::format("{{\"name\":{},\"translation\":[{},{},{}],\"rotation\":[{},{},{},{}]",
-                                quoted(n.name), num(n.translation.x()), num(n.translation.y()),
-                                num(n.translation.z()), num(r.x()), num(r.y()), num(r.z()),
-                                num(r.w()));
+    std::string s =
+        fmt::format("{{\"name\":{},\"translation\":[{},{},{}],\"rotation\":[{},{},{},{}]",
+                    quoted(n.name), num(n.translation.x()), num(n.translation.y()),
+                    num(n.translation.z()), num(r.x()), num(r.y()), num(r.z()), num(r.w()));
     if (n.mesh >= 0) s += fmt::format(",\"mesh\":{}", n.mesh);
     if (!n.children.empty()) {
         s += ",\"children\":[";
@@ -318,15 +318,17 @@ std::optional<std::pair<std::string, std::string>> build(const RobotDescription&
         Mesh m = triangulate(s);
         int position = doc.float_accessor(m.positions, 3, "VEC3", kArrayBuffer, true);
         int normal = doc.float_accessor(m.normals, 3, "VEC3", kArrayBuffer, true);
-        int index = doc.index_accessor(m.indices, static_cast<std::uint32_t>(m.positions.size() / 3));
+        int index =
+            doc.index_accessor(m.indices, static_cast<std::uint32_t>(m.positions.size() / 3));
         auto found = std::find(material_colors.begin(), material_colors.end(), s.color);
         int material = static_cast<int>(found - material_colors.begin());
         if (found == material_colors.end()) {
             material_colors.push_back(s.color);
-            materials.push_back(fmt::format(
-                "{{\"name\":\"color{}\",\"pbrMetallicRoughness\":{{\"baseColorFactor\":[{},{},{},1],"
-                "\"metallicFactor\":0.2,\"roughnessFactor\":0.6}}}}",
-                material, num(s.color.x()), num(s.color.y()), num(s.color.z())));
+            materials.push_back(
+                fmt::format("{{\"name\":\"color{}\",\"pbrMetallicRoughness\":{{\"baseColorFactor\":"
+                            "[{},{},{},1],"
+                            "\"metallicFactor\":0,\"roughnessFactor\":0.6}}}}",
+                            material, num(s.color.x()), num(s.color.y()), num(s.color.z())));
         }
         meshes.push_back(fmt::format(
             "{{\"name\":{},\"primitives\":[{{\"attributes\":{{\"POSITION\":{},\"NORMAL\":{}}},"
@@ -334,9 +336,10 @@ std::optional<std::pair<std::string, std::string>> build(const RobotDescription&
             quoted(s.name), position, normal, index, material));
         Node node = make_node(s.name, s.transform);
         node.mesh = static_cast<int>(meshes.size()) - 1;
-        int parent = s.frame < 0                         ? 1
-                     : static_cast<std::size_t>(s.frame) < n ? joint_node(static_cast<std::size_t>(s.frame))
-                                                             : joint_node(n - 1) + 1;
+        int parent = s.frame < 0 ? 1
+                     : static_cast<std::size_t>(s.frame) < n
+                         ? joint_node(static_cast<std::size_t>(s.frame))
+                         : joint_node(n - 1) + 1;
         nodes[static_cast<std::size_t>(parent)].children.push_back(static_cast<int>(nodes.size()));
         nodes.push_back(std::move(node));
     }
@@ -376,23 +379,25 @@ std::optional<std::pair<std::string, std::string>> build(const RobotDescription&
                     values.insert(values.end(), {0.0f, 0.0f, static_cast<float>(qi)});
                 }
             }
-            int output = doc.float_accessor(values, revolute ? 4 : 3, revolute ? "VEC4" : "VEC3",
-                                            0, false);
+            int output =
+                doc.float_accessor(values, revolute ? 4 : 3, revolute ? "VEC4" : "VEC3", 0, false);
             samplers.push_back(fmt::format(
                 "{{\"input\":{},\"output\":{},\"interpolation\":\"LINEAR\"}}", input, output));
-            channels.push_back(fmt::format(
-                "{{\"sampler\":{},\"target\":{{\"node\":{},\"path\":\"{}\"}}}}", i,
-                joint_node(i), revolute ? "rotation" : "translation"));
+            channels.push_back(
+                fmt::format("{{\"sampler\":{},\"target\":{{\"node\":{},\"path\":\"{}\"}}}}", i,
+                            joint_node(i), revolute ? "rotation" : "translation"));
         }
-        animation = fmt::format(",\n\"animations\":[{{\"name\":\"motion\",\"samplers\":{},"
-                                "\"channels\":{}}}]",
-                                join(samplers), join(channels));
+        animation = fmt::format(
+            ",\n\"animations\":[{{\"name\":\"motion\",\"samplers\":{},"
+            "\"channels\":{}}}]",
+            join(samplers), join(channels));
     }
 
     std::vector<std::string> node_texts;
     for (const Node& node : nodes) node_texts.push_back(node_json(node));
     std::string buffer = fmt::format("{{\"byteLength\":{}", doc.bin().size());
-    if (embed) buffer += ",\"uri\":\"data:application/octet-stream;base64," + base64(doc.bin()) + "\"";
+    if (embed)
+        buffer += ",\"uri\":\"data:application/octet-stream;base64," + base64(doc.bin()) + "\"";
     buffer += "}";
 
     std::string json = "{\n\"asset\":{\"version\":\"2.0\",\"generator\":\"lbrm\"";

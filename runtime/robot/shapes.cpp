@@ -103,8 +103,8 @@ std::string check_motion(const RobotDescription& robot, const Motion& motion) {
         double t = motion.times[k];
         if (!std::isfinite(t)) return fmt::format("time {} of the motion is not finite", k + 1);
         if (k > 0 && t < motion.times[k - 1])
-            return fmt::format("the motion's time decreases at instant {} ({} after {})", k + 1,
-                               t, motion.times[k - 1]);
+            return fmt::format("the motion's time decreases at instant {} ({} after {})", k + 1, t,
+                               motion.times[k - 1]);
         if (k == 0 || t > motion.times[k - 1]) ++distinct;
         if (static_cast<std::size_t>(motion.q[k].size()) != robot.dof())
             return fmt::format("instant {} of the motion has {} joint values, the robot {} joints",

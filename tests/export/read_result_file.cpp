@@ -59,8 +59,8 @@ int main(int argc, char** argv) {
     for (const char* name : {"h", "v", "y", "w", "e", "g", "bounces"})
         expect(mat->find(name).has_value(), std::string("the result has `") + name + "`");
     if (failures) return 1;
-    auto h = *mat->series("h"), v = *mat->series("v"), y = *mat->series("y"),
-         w = *mat->series("w"), e = *mat->series("e"), bounces = *mat->series("bounces");
+    auto h = *mat->series("h"), v = *mat->series("v"), y = *mat->series("y"), w = *mat->series("w"),
+         e = *mat->series("e"), bounces = *mat->series("bounces");
     bool alias_exact = true, constant = true, above_ground = true;
     std::size_t repeated = 0;
     for (std::size_t k = 0; k < h.size(); ++k) {

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <system_error>
 #include <string>
+#include <system_error>
 
 using namespace lbrm::robot;
 
@@ -60,7 +60,8 @@ Motion motion_of(const RobotDescription& robot, int rows) {
     for (int k = 0; k <= rows; ++k) {
         double t = 0.01 * k;
         Eigen::VectorXd q(n);
-        for (Eigen::Index i = 0; i < n; ++i) q[i] = 0.8 * std::sin(2 * t + 0.5 * double(i)) + 0.1 * double(i);
+        for (Eigen::Index i = 0; i < n; ++i)
+            q[i] = 0.8 * std::sin(2 * t + 0.5 * double(i)) + 0.1 * double(i);
         m.times.push_back(t);
         m.q.push_back(q);
         if (k == rows / 2) {  // an event: the same time again, the joints jump a little

@@ -6,9 +6,9 @@
 
 #include "runtime/results/result_reader.hpp"
 
-#include <csignal>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <csignal>
 
 using namespace lbrm::results;
 using namespace lbrm::results::test;
@@ -53,8 +53,8 @@ void check_scenario(const ResultData& r, bool exact) {
         REQUIRE(s->size() == rows.size());
         return *s;
     };
-    const auto x = series("x"), v = series("v"), k = series("k"), y = series("y"),
-               w = series("w"), m = series("m"), t = series("time");
+    const auto x = series("x"), v = series("v"), k = series("k"), y = series("y"), w = series("w"),
+               m = series("m"), t = series("time");
     const double tol = exact ? 0 : 1e-15;  // CSV has 16 significant digits
     for (std::size_t i = 0; i < rows.size(); ++i) {
         CHECK(r.times[i] == rows[i].t);
@@ -112,7 +112,8 @@ TEST_CASE("reader: a killed run's .tmp files hold the rows flushed") {
 
 TEST_CASE("reader: special values and bare names in CSV") {
     TempDir dir;
-    std::string path = dir.write("s.csv", "time,\"a \"\"b\"\", c\",d\r\n0,inf,-1e-300\r\n1,nan,-inf\r\n");
+    std::string path =
+        dir.write("s.csv", "time,\"a \"\"b\"\", c\",d\r\n0,inf,-1e-300\r\n1,nan,-inf\r\n");
     std::string error;
     auto r = read_results(path, error);
     REQUIRE_MESSAGE(r, error);
@@ -162,7 +163,8 @@ TEST_CASE("reader: every prefix of a file is refused or read, never a crash") {
             CHECK_MESSAGE(bool(r) == whole_lines, "prefix of ", n, " bytes: ", error);
             if (!r) {
                 CHECK(error.find(name) != std::string::npos);
-                CHECK((error.find("truncated") != std::string::npos || n == 0 || error.find("not a") != std::string::npos));
+                CHECK((error.find("truncated") != std::string::npos || n == 0 ||
+                       error.find("not a") != std::string::npos));
             }
         }
     }
@@ -185,7 +187,8 @@ TEST_CASE("reader: corrupted copies give a result or a message") {
                 copy[at] = rng() % 2 ? hostile[rng() % sizeof hostile] : static_cast<char>(rng());
             }
             std::string error;
-            auto r = mat ? parse_mat_results(copy, name, error) : parse_csv_results(copy, name, error);
+            auto r =
+                mat ? parse_mat_results(copy, name, error) : parse_csv_results(copy, name, error);
             if (!r) {
                 ++refused;
                 CHECK(!error.empty());

@@ -234,9 +234,11 @@ struct Gltf {
     std::vector<float> floats(int a) const {
         const Json& acc = doc["accessors"][static_cast<std::size_t>(a)];
         REQUIRE(acc["componentType"].integer() == 5126);
-        const Json& view = doc["bufferViews"][static_cast<std::size_t>(acc["bufferView"].integer())];
+        const Json& view =
+            doc["bufferViews"][static_cast<std::size_t>(acc["bufferView"].integer())];
         const std::map<std::string, std::size_t> width = {{"SCALAR", 1}, {"VEC3", 3}, {"VEC4", 4}};
-        std::size_t n = static_cast<std::size_t>(acc["count"].number) * width.at(acc["type"].string);
+        std::size_t n =
+            static_cast<std::size_t>(acc["count"].number) * width.at(acc["type"].string);
         REQUIRE(n * 4 <= static_cast<std::size_t>(view["byteLength"].number));
         std::vector<float> out(n);
         std::size_t offset = static_cast<std::size_t>(view["byteOffset"].number);
@@ -328,12 +330,14 @@ TEST_CASE("gltf: the nodes composed from frame_a reproduce frames() to 1e-12") {
         const auto parent = g.parents();
         for (const Shape& s : robot_shapes(robot)) {
             int node = g.node(s.name);
-            std::string frame = s.frame < 0                              ? "frame_a"
-                                : static_cast<std::size_t>(s.frame) < n ? "joint" + std::to_string(s.frame + 1)
-                                                                        : "joint" + std::to_string(n) + "_link";
+            std::string frame = s.frame < 0 ? "frame_a"
+                                : static_cast<std::size_t>(s.frame) < n
+                                    ? "joint" + std::to_string(s.frame + 1)
+                                    : "joint" + std::to_string(n) + "_link";
             CHECK(parent[static_cast<std::size_t>(node)] == g.node(frame));
-            Eigen::Isometry3d frame_pose = s.frame < 0 ? Eigen::Isometry3d::Identity()
-                                                       : expected[static_cast<std::size_t>(s.frame)];
+            Eigen::Isometry3d frame_pose = s.frame < 0
+                                               ? Eigen::Isometry3d::Identity()
+                                               : expected[static_cast<std::size_t>(s.frame)];
             CHECK(distance(g.in_frame_a(node), frame_pose * s.transform) < 1e-12);
         }
     }
@@ -371,10 +375,11 @@ TEST_CASE("gltf: meshes declare the counts and bounds of their data") {
         CHECK(extent_z == doctest::Approx(expected_z).epsilon(1e-6));
         double worst_normal = 0;
         for (std::size_t v = 0; v < nv.size(); v += 3)
-            worst_normal = std::max(worst_normal, std::abs(std::hypot(nv[v], nv[v + 1], nv[v + 2]) - 1.0));
+            worst_normal =
+                std::max(worst_normal, std::abs(std::hypot(nv[v], nv[v + 1], nv[v + 2]) - 1.0));
         CHECK(worst_normal < 1e-6);
         CHECK(g.doc["accessors"][static_cast<std::size_t>(prim["indices"].integer())]["count"]
-                  .integer() %
+                      .integer() %
                   3 ==
               0);
         int material = prim["material"].integer();
@@ -401,7 +406,8 @@ TEST_CASE("gltf: the animation has one increasing input and one channel per join
         REQUIRE(anim["samplers"].size() == robot.dof());
         for (std::size_t i = 0; i < robot.dof(); ++i) {
             const Json& channel = anim["channels"][i];
-            const Json& sampler = anim["samplers"][static_cast<std::size_t>(channel["sampler"].integer())];
+            const Json& sampler =
+                anim["samplers"][static_cast<std::size_t>(channel["sampler"].integer())];
             const bool revolute = robot.joints[i].type == JointType::Revolute;
             CHECK(channel["target"]["node"].integer() == g.node("joint" + std::to_string(i + 1)));
             CHECK(channel["target"]["path"].string == (revolute ? "rotation" : "translation"));
@@ -416,7 +422,9 @@ TEST_CASE("gltf: the animation has one increasing input and one channel per join
             const Json& input = g.doc["accessors"][static_cast<std::size_t>(in)];
             CHECK(input["min"][0].number == static_cast<double>(t.front()));
             CHECK(input["max"][0].number == static_cast<double>(t.back()));
-            CHECK(!g.doc["bufferViews"][static_cast<std::size_t>(input["bufferView"].integer())].has("target"));
+            CHECK(
+                !g.doc["bufferViews"][static_cast<std::size_t>(input["bufferView"].integer())].has(
+                    "target"));
             // each key is the joint's motion at its row; at the event the later row
             for (std::size_t k = 0; k < t.size(); ++k) {
                 std::size_t row = k <= static_cast<std::size_t>(event_row) ? k : k + 1;
@@ -425,9 +433,10 @@ TEST_CASE("gltf: the animation has one increasing input and one channel per join
                 CHECK(t[k] == static_cast<float>(motion.times[row] - motion.times.front()));
                 Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
                 if (revolute)
-                    T.linear() = Eigen::Quaterniond(v[4 * k + 3], v[4 * k], v[4 * k + 1], v[4 * k + 2])
-                                     .normalized()
-                                     .toRotationMatrix();
+                    T.linear() =
+                        Eigen::Quaterniond(v[4 * k + 3], v[4 * k], v[4 * k + 1], v[4 * k + 2])
+                            .normalized()
+                            .toRotationMatrix();
                 else
                     T.translation() = Eigen::Vector3d(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
                 CHECK(distance(T, joint_motion(robot.joints[i], qi)) < 1e-6);
@@ -506,7 +515,8 @@ TEST_CASE("gltf: bad input is refused with a message") {
     CHECK(!save_gltf(dir.file("no/such/folder/robot.gltf"), robot, q, std::nullopt, error));
     CHECK(error.find("cannot write") != std::string::npos);
     REQUIRE(save_gltf(dir.file("robot.glb"), robot, q, std::nullopt, error));
-    CHECK(std::filesystem::file_size(dir.file("robot.glb")) == write_glb(robot, q, std::nullopt, error)->size());
+    CHECK(std::filesystem::file_size(dir.file("robot.glb")) ==
+          write_glb(robot, q, std::nullopt, error)->size());
 }
 
 TEST_CASE("gltf: the shapes follow the documented rule") {
@@ -514,7 +524,7 @@ TEST_CASE("gltf: the shapes follow the documented rule") {
     robot.r_base = Eigen::Vector3d(0, 0, 0.5);
     Joint a, b;
     a.r = Eigen::Vector3d(0, 0, -1.5);  // anti-parallel to z
-    b.type = JointType::Prismatic;       // zero offset: no link shape
+    b.type = JointType::Prismatic;      // zero offset: no link shape
     robot.joints = {a, b};
     const double rho = 0.03 * 2.0;
     CHECK(link_radius(robot) == doctest::Approx(rho));
@@ -527,7 +537,8 @@ TEST_CASE("gltf: the shapes follow the documented rule") {
     CHECK(link1.kind == ShapeKind::Cylinder);
     CHECK(link1.size.z() == doctest::Approx(1.5));
     CHECK(link1.size.x() == doctest::Approx(rho));
-    CHECK((link1.transform.linear() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d(0, 0, -1)).norm() < 1e-12);
+    CHECK((link1.transform.linear() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d(0, 0, -1)).norm() <
+          1e-12);
     CHECK((link1.transform.translation() - Eigen::Vector3d(0, 0, -0.75)).norm() < 1e-12);
     CHECK(shapes[4].kind == ShapeKind::Box);  // a prismatic drive
     CHECK(shapes[5].frame == 2);

@@ -37,8 +37,9 @@ RobotDescription random_robot(std::mt19937& rng) {
         j.name = "j" + std::to_string(i);
         j.type = rng() % 4 == 0 ? JointType::Prismatic : JointType::Revolute;
         j.r = rng() % 5 == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(u(rng), u(rng), u(rng));
-        j.R = i % 3 == 2 ? Eigen::Matrix3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d(1, 1, 0).normalized()))
-                         : random_rotation(rng);  // some half turns: axis-angle's hard case
+        j.R = i % 3 == 2
+                  ? Eigen::Matrix3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d(1, 1, 0).normalized()))
+                  : random_rotation(rng);  // some half turns: axis-angle's hard case
         robot.joints.push_back(j);
     }
     return robot;
@@ -83,7 +84,8 @@ std::map<std::string, Eigen::Isometry3d> transforms(const std::string& wrl) {
 
 std::size_t count(const std::string& text, const std::string& part) {
     std::size_t n = 0;
-    for (std::size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + 1)) ++n;
+    for (std::size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + 1))
+        ++n;
     return n;
 }
 
@@ -130,7 +132,8 @@ TEST_CASE("vrml: the Transform chain reproduces frames() to 1e-9") {
         // a shape's Transform: its frame's pose times its own (a Cylinder turned from y to z)
         for (const Shape& s : robot_shapes(robot)) {
             Eigen::Matrix3d R = T.at(s.name).linear();
-            if (s.kind == ShapeKind::Cylinder) R = R * Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX()).matrix();
+            if (s.kind == ShapeKind::Cylinder)
+                R = R * Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX()).matrix();
             CHECK((R - s.transform.linear()).cwiseAbs().maxCoeff() < 1e-12);
             CHECK((T.at(s.name).translation() - s.transform.translation()).norm() < 1e-15);
         }
@@ -192,11 +195,14 @@ TEST_CASE("vrml: a motion makes a clock, an interpolator per joint and its ROUTE
         for (std::size_t i = 0; i < n; ++i) {
             const std::string joint = "joint" + std::to_string(i + 1), path = joint + "_path";
             const bool revolute = robot.joints[i].type == JointType::Revolute;
-            CHECK(wrl->find("DEF " + path + (revolute ? " OrientationInterpolator {" : " PositionInterpolator {")) !=
+            CHECK(wrl->find("DEF " + path +
+                            (revolute ? " OrientationInterpolator {"
+                                      : " PositionInterpolator {")) != std::string::npos);
+            CHECK(wrl->find("ROUTE clock.fraction_changed TO " + path + ".set_fraction\n") !=
                   std::string::npos);
-            CHECK(wrl->find("ROUTE clock.fraction_changed TO " + path + ".set_fraction\n") != std::string::npos);
             CHECK(wrl->find("ROUTE " + path + ".value_changed TO " + joint +
-                            (revolute ? ".set_rotation\n" : ".set_translation\n")) != std::string::npos);
+                            (revolute ? ".set_rotation\n" : ".set_translation\n")) !=
+                  std::string::npos);
             CHECK(T.count(joint) == 1);
             std::vector<double> keys = numbers(field_of(*wrl, path, "key"));
             std::vector<double> values = numbers(field_of(*wrl, path, "keyValue"));
@@ -211,10 +217,12 @@ TEST_CASE("vrml: a motion makes a clock, an interpolator per joint and its ROUTE
                 Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
                 if (revolute)
                     M.linear() = Eigen::AngleAxisd(values[4 * k + 3],
-                                                   Eigen::Vector3d(values[4 * k], values[4 * k + 1], values[4 * k + 2]))
+                                                   Eigen::Vector3d(values[4 * k], values[4 * k + 1],
+                                                                   values[4 * k + 2]))
                                      .toRotationMatrix();
                 else
-                    M.translation() = Eigen::Vector3d(values[3 * k], values[3 * k + 1], values[3 * k + 2]);
+                    M.translation() =
+                        Eigen::Vector3d(values[3 * k], values[3 * k + 1], values[3 * k + 2]);
                 CHECK(distance(M, joint_motion(robot.joints[i], qi)) < 1e-15);
             }
         }
