@@ -25,6 +25,8 @@
 // joint and a shared input of float32 times t - t_first. glTF needs strictly increasing inputs:
 // where two instants have the same float32 time (an event's before and after rows), the later
 // row is kept, so the pose after the event shows from the event's time on.
+// Viewers turn a rotation channel the short way between keys (slerp), so a joint that turns by
+// more than half a turn between two rows plays wrong: results sampled finer than that are fine.
 #pragma once
 
 #include "runtime/robot/robot_description.hpp"

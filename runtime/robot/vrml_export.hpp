@@ -20,7 +20,8 @@
 // PositionInterpolator (prismatic: 0 0 q), keys (t - t_first) / duration, and the ROUTEs
 // clock.fraction_changed -> joint<i>_path.set_fraction and joint<i>_path.value_changed ->
 // joint<i>.set_rotation (set_translation). VRML keys may repeat, so an event's two rows are
-// both kept: the interpolator jumps there.
+// both kept: the interpolator jumps there. An OrientationInterpolator turns the short way
+// between keys, as glTF viewers do: a joint must turn less than half a turn between two rows.
 #pragma once
 
 #include "runtime/robot/robot_description.hpp"
