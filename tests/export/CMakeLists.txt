@@ -6,6 +6,7 @@
 #                             build folder; the fixture of export.gltf_validator
 #   export.gltf_validator     the Khronos glTF validator over the .gltf and .glb files: no error,
 #                             warning or info
+#   export.gltf_selftest      the validator reports broken copies of a sample
 #   export.vrml_syntax        check_vrml.py: VRML97 tokens, pairs, node and field names, DEF and
 #                             ROUTE names and event types, interpolator keys
 #   export.vrml_selftest      check_vrml.py fails on broken copies
@@ -61,7 +62,8 @@ find_program(LBRM_NPM npm)
 if(NOT LBRM_NODE OR NOT LBRM_NPM)
     message(FATAL_ERROR "tests/export needs node (>= 18) and npm for the Khronos glTF validator "
                         "(Debian 12: apt-get install nodejs npm), or configure with "
-                        "-DLBRM_EXPORT_TESTS=OFF to leave it out; node: ${LBRM_NODE}, npm: ${LBRM_NPM}")
+                        "-DLBRM_EXPORT_TESTS=OFF to leave it out; node: ${LBRM_NODE}, "
+                        "npm: ${LBRM_NPM}")
 endif()
 set(npm_dir ${CMAKE_CURRENT_BINARY_DIR}/npm)
 configure_file(package.json ${npm_dir}/package.json COPYONLY)
@@ -74,6 +76,9 @@ set_tests_properties(export.npm_ci PROPERTIES FIXTURES_SETUP export_npm LABELS e
 add_test(NAME export.gltf_validator
          COMMAND ${LBRM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate_gltf.js ${samples}/iiwa.gltf
                  ${samples}/iiwa.glb ${samples}/mixed.gltf ${samples}/mixed.glb)
-set_tests_properties(export.gltf_validator PROPERTIES
+add_test(NAME export.gltf_selftest
+         COMMAND ${LBRM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate_gltf.js --selftest
+                 ${samples}/mixed.gltf)
+set_tests_properties(export.gltf_validator export.gltf_selftest PROPERTIES
                      FIXTURES_REQUIRED "export_npm;export_samples" LABELS export TIMEOUT 120
                      ENVIRONMENT "NODE_PATH=${npm_dir}/node_modules")

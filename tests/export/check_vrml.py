@@ -96,7 +96,9 @@ class Parser:
         self.nodes = []  # (type, fields)
 
     def peek(self):
-        return self.toks[self.i] if self.i < len(self.toks) else (None, self.toks[-1][1] if self.toks else 0)
+        if self.i < len(self.toks):
+            return self.toks[self.i]
+        return (None, self.toks[-1][1] if self.toks else 0)
 
     def take(self, expected=None):
         tok, line = self.peek()
@@ -129,7 +131,8 @@ class Parser:
             if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name):
                 raise VrmlError(f"line {line}: `{name}` is not a DEF name")
             if name in self.defs:
-                raise VrmlError(f"line {line}: DEF {name} again (first at line {self.defs[name][1]})")
+                first = self.defs[name][1]
+                raise VrmlError(f"line {line}: DEF {name} again (first at line {first})")
             tok, line = self.take()
         if tok not in NODES:
             raise VrmlError(f"line {line}: `{tok}` is not a node type checked here")
@@ -212,7 +215,8 @@ def check(text):
             key, value = fields.get("key", []), fields.get("keyValue", [])
             width = 4 if node == "OrientationInterpolator" else 3
             if len(value) != width * len(key):
-                raise VrmlError(f"line {line}: {name}: {len(key)} keys, {len(value)} numbers in keyValue")
+                raise VrmlError(
+                    f"line {line}: {name}: {len(key)} keys, {len(value)} numbers in keyValue")
             if any(b < a for a, b in zip(key, key[1:])) or (key and (key[0] < 0 or key[-1] > 1)):
                 raise VrmlError(f"line {line}: {name}: key is not non-decreasing in [0, 1]")
         if node == "TimeSensor" and not fields.get("cycleInterval", [1])[0] > 0:
@@ -225,7 +229,8 @@ def selftest(path):
     check(good)
     broken = {
         "an unclosed brace": good.replace("children [", "children [ Transform {", 1),
-        "a ROUTE to an unknown node": good + "ROUTE clock.fraction_changed TO nobody.set_fraction\n",
+        "a ROUTE to an unknown node":
+            good + "ROUTE clock.fraction_changed TO nobody.set_fraction\n",
         "a ROUTE of the wrong type": good + "ROUTE clock.fraction_changed TO joint1.set_rotation\n",
         "an unknown field": good.replace("translation", "translaton", 1),
         "a DEF twice": good + "DEF joint1 Transform { }\n",
