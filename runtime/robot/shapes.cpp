@@ -16,12 +16,6 @@ const Eigen::Vector3d kRevoluteColor(0.9, 0.45, 0.1);
 const Eigen::Vector3d kPrismaticColor(0.15, 0.4, 0.85);
 const Eigen::Vector3d kFlangeColor(0.35, 0.35, 0.38);
 
-double reach(const RobotDescription& robot) {
-    double L = robot.r_base.norm();
-    for (const Joint& j : robot.joints) L += j.r.norm();
-    return L > 0 && std::isfinite(L) ? L : 1.0;
-}
-
 /// A cylinder of radius `radius` from `from` to `from + offset`, or nothing for a short offset.
 void add_rod(std::vector<Shape>& out, std::string name, int frame, const Eigen::Vector3d& from,
              const Eigen::Vector3d& offset, double radius, double min_length,
@@ -42,6 +36,12 @@ void add_rod(std::vector<Shape>& out, std::string name, int frame, const Eigen::
 }
 
 }  // namespace
+
+double reach(const RobotDescription& robot) {
+    double L = robot.r_base.norm();
+    for (const Joint& j : robot.joints) L += j.r.norm();
+    return L > 0 && std::isfinite(L) ? L : 1.0;
+}
 
 double link_radius(const RobotDescription& robot) {
     return std::clamp(0.03 * reach(robot), 0.01, 0.1);

@@ -45,6 +45,8 @@ struct Shape {
 /// the flange last.
 std::vector<Shape> robot_shapes(const RobotDescription& robot);
 
+/// The reach L of the rule above: |r_base| + sum |r_i|, or 1 if that is 0, m.
+double reach(const RobotDescription& robot);
 /// The link radius rho of the rule above, m.
 double link_radius(const RobotDescription& robot);
 

@@ -113,6 +113,10 @@ std::optional<std::string> write_vrml(const RobotDescription& robot, const Eigen
     w.line(info + "]");
     w.close("}");
     w.line("NavigationInfo { type [\"EXAMINE\", \"ANY\"] }");
+    // in front of the arm (the robot's -y, VRML's +z after the turn below), framing its reach
+    const double L = reach(robot);
+    w.line(fmt::format("Viewpoint {{ position 0 {} {} description \"front\" }}", num(L / 2),
+                       num(2.5 * L)));
 
     w.open("Transform {");
     w.line("rotation 1 0 0 " + num(-std::numbers::pi / 2));

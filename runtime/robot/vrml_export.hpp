@@ -13,7 +13,7 @@
 // A VRML Transform maps x to translation + rotation * x, as the description's transforms do;
 // rotations are axis-angle, every number has 17 significant digits. Shapes are Cylinder, Box and
 // Sphere with a Material's diffuseColor; a VRML Cylinder's axis is its y, so its Transform turns
-// y onto the shape's z first.
+// y onto the shape's z first. A Viewpoint looks at the arm from 2.5 reaches in front (its -y).
 //
 // With a motion: DEF clock TimeSensor { cycleInterval = the motion's duration, loop TRUE }, per
 // joint DEF joint<i>_path OrientationInterpolator (revolute: keyValue 0 0 1 q) or

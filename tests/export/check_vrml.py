@@ -39,6 +39,8 @@ NODES = {
     "Sphere": {"radius": "num"},
     "WorldInfo": {"title": "str", "info": "str"},
     "NavigationInfo": {"type": "str", "speed": "num", "headlight": "bool"},
+    "Viewpoint": {"position": "num", "orientation": "num", "fieldOfView": "num", "jump": "bool",
+                  "description": "str"},
     "TimeSensor": {"cycleInterval": "num", "loop": "bool", "enabled": "bool", "startTime": "num",
                    "stopTime": "num"},
     "OrientationInterpolator": {"key": "num", "keyValue": "num"},
