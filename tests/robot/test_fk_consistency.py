@@ -1,8 +1,11 @@
 #!/usr/bin/env python3
-"""Forward kinematics of a robot model, four ways that must agree to 1e-12 for random joint
+"""Forward kinematics of a robot model, six ways that must agree to 1e-12 for random joint
 angles: (1) the model itself: its Mechanics equations at t = 0, simulated through `lbrm repl`
-with `set arm.q_start = {...}`, frame_b relative to frame_a; (2) `lbrm fk`; (3) the IK table
-`lbrm export --format ik-json`, and (4) `--format ik-csv`, each composed here with numpy.
+with `set arm.q_start = {...}`, frame_b relative to frame_a; (2) `lbrm fk`; the exports, each
+composed here with numpy: (3) the IK table `lbrm export --format ik-json`, (4) `--format
+ik-csv`, (5) `--format urdf` (joint origins xyz/rpy and axes, fixed joints to the flange), and
+(6) the node transforms of `--format gltf --q ...` (translation and quaternion per node, from
+frame_a down to the flange's node).
 
 usage: test_fk_consistency.py LBRM MODEL.lbr [--samples N] [--seed S] [--tolerance TOL]"""
 import argparse
@@ -11,6 +14,7 @@ import io
 import json
 import subprocess
 import sys
+import xml.etree.ElementTree as ET
 
 import numpy as np
 
@@ -55,6 +59,81 @@ def table_from_csv(text):
     base_r, base_R = geometry(rows[0])
     joints = [(row["type"],) + geometry(row) for row in rows[1:]]
     return base_r, base_R, joints
+
+
+def rpy_matrix(rpy):
+    r, p, y = rpy
+    rx = np.array([[1, 0, 0], [0, np.cos(r), -np.sin(r)], [0, np.sin(r), np.cos(r)]])
+    ry = np.array([[np.cos(p), 0, np.sin(p)], [0, 1, 0], [-np.sin(p), 0, np.cos(p)]])
+    rz = np.array([[np.cos(y), -np.sin(y), 0], [np.sin(y), np.cos(y), 0], [0, 0, 1]])
+    return rz @ ry @ rx
+
+
+def axis_rotation(axis, angle):
+    a = np.array(axis) / np.linalg.norm(axis)
+    K = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
+
+
+def urdf_chain(text):
+    """The joints from the root link to the leaf: (type, origin p, origin R, axis)."""
+    root = ET.fromstring(text)
+    by_parent = {}
+    children = set()
+    for j in root.findall("joint"):
+        parent, child = j.find("parent").get("link"), j.find("child").get("link")
+        by_parent.setdefault(parent, []).append(j)
+        children.add(child)
+    link = next(l.get("name") for l in root.findall("link") if l.get("name") not in children)
+    chain = []
+    while link in by_parent:
+        (j,) = by_parent[link]  # a serial chain: one joint below each link
+        o = j.find("origin")
+        xyz = [float(x) for x in o.get("xyz", "0 0 0").split()]
+        rpy = [float(x) for x in o.get("rpy", "0 0 0").split()]
+        axis = j.find("axis")
+        chain.append((j.get("type"), np.array(xyz), rpy_matrix(rpy),
+                      [float(x) for x in axis.get("xyz").split()] if axis is not None else None))
+        link = j.find("child").get("link")
+    return chain
+
+
+def urdf_fk(chain, q):
+    R, p, k = np.eye(3), np.zeros(3), 0
+    for kind, xyz, Ro, axis in chain:
+        p, R = p + R @ xyz, R @ Ro
+        if kind in ("revolute", "continuous"):
+            R, k = R @ axis_rotation(axis, q[k]), k + 1
+        elif kind == "prismatic":
+            p, k = p + R @ (np.array(axis) * q[k]), k + 1
+    return p, R
+
+
+def quaternion_matrix(x, y, z, w):
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def gltf_fk(text, n):
+    """The flange's node (`joint<n>_link`) in the frame of node `frame_a`."""
+    nodes = json.loads(text)["nodes"]
+    index = {node.get("name"): i for i, node in enumerate(nodes)}
+    parent = {c: i for i, node in enumerate(nodes) for c in node.get("children", [])}
+    path, at = [], index[f"joint{n}_link"]
+    while at != index["frame_a"]:
+        path.append(nodes[at])
+        at = parent[at]
+    R, p = np.eye(3), np.zeros(3)
+    for node in reversed(path):
+        if "matrix" in node:
+            m = np.array(node["matrix"]).reshape(4, 4).T
+            Rn, pn = m[:3, :3], m[:3, 3]
+        else:
+            Rn = quaternion_matrix(*node.get("rotation", [0, 0, 0, 1]))
+            pn = np.array(node.get("translation", [0, 0, 0]))
+        p, R = p + R @ pn, R @ Rn
+    return p, R
 
 
 def lbrm_fk(lbrm, model, q):
@@ -104,15 +183,20 @@ def main():
     base_r, base_R, joints, limits, arm = table_from_json(
         run([a.lbrm, "export", a.model, "--format", "ik-json"]))
     csv_table = table_from_csv(run([a.lbrm, "export", a.model, "--format", "ik-csv"]))
+    urdf = urdf_chain(run([a.lbrm, "export", a.model, "--format", "urdf"]))
     rng = np.random.default_rng(a.seed)
-    worst = {"model": 0.0, "ik-json": 0.0, "ik-csv": 0.0}
+    worst = {"model": 0.0, "ik-json": 0.0, "ik-csv": 0.0, "urdf": 0.0, "gltf": 0.0}
     samples = [np.zeros(len(joints))] + [
         np.array([rng.uniform(lo, hi) for lo, hi in limits]) for _ in range(a.samples)]
     for q in samples:
         p_fk, R_fk = lbrm_fk(a.lbrm, a.model, q)
+        gltf = run([a.lbrm, "export", a.model, "--format", "gltf", "--q",
+                    ",".join(repr(float(x)) for x in q)])
         for name, (p, R) in [("model", model_fk(a.lbrm, a.model, arm, q)),
                              ("ik-json", compose(base_r, base_R, joints, q)),
-                             ("ik-csv", compose(*csv_table, q))]:
+                             ("ik-csv", compose(*csv_table, q)),
+                             ("urdf", urdf_fk(urdf, q)),
+                             ("gltf", gltf_fk(gltf, len(joints)))]:
             err = max(np.abs(p - p_fk).max(), np.abs(R - R_fk).max())
             worst[name] = max(worst[name], err)
     print(f"{a.model}: {len(samples)} joint vectors, largest difference from `lbrm fk`: " +
