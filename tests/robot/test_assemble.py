@@ -88,6 +88,23 @@ def main():
         r = lbrm("run", "KitLbr3.lbr", "--stop-time", "0.5", "-o", "kit.csv", cwd=work)
         check(r.returncode == 0 and "finished" in r.stdout, "the assembled model runs")
 
+        # the README's path: a parts file, a run, a glTF animated along it
+        parts_file = os.path.join(ROOT, "examples", "assembly", "lbr3_symmetric.parts")
+        r = lbrm("assemble", "--name", "MyLbr", "--parts", parts_file, cwd=work)
+        check(r.returncode == 0 and "7 joints from 14 parts, 13.85 kg" in r.stdout,
+              "examples/assembly/lbr3_symmetric.parts assembles")
+        r = lbrm("run", "MyLbr.lbr", "--stop-time", "1", "-o", "MyLbr_res.mat", cwd=work)
+        check(r.returncode == 0, "MyLbr runs")
+        r = lbrm("export", "MyLbr.lbr", "--format", "gltf", "--result", "MyLbr_res.mat",
+                 "-o", "MyLbr.gltf", cwd=work)
+        ok = r.returncode == 0
+        if ok:
+            with open(os.path.join(work, "MyLbr.gltf")) as f:
+                gltf = json.load(f)
+            channels = gltf.get("animations", [{}])[0].get("channels", [])
+            ok = len(channels) == 7
+        check(ok, "its glTF is animated along the run: a channel per joint" + r.stderr)
+
         # parts that do not fit
         cases = [
             ("a link first", ["SymmetricL1", "DriveLarge", "Flange"], "L091",
