@@ -137,6 +137,18 @@ private:
                         fmt::format("over-determined equation {}", cs_.describe_row(dm.over_rows[i])));
     }
 
+    /// Below this fraction of a row's largest constant coefficient, a coefficient is rounding
+    /// noise (a few units of the last place of double precision).
+    static constexpr double noise_ratio = 1e-14;
+
+    /// The coefficient of column c in row r when it is a constant, else nullopt.
+    std::optional<double> constant_coefficient(std::int32_t r, std::int32_t c) {
+        std::optional<symbolic::LinearForm> lf =
+            symbolic::linear_form(sys_.dag, residual(r), symbol(c));
+        if (!lf) return std::nullopt;
+        return sys_.dag.constant_value(lf->coefficient);
+    }
+
     // The explicitly solvable incidences of the rows of loops (other rows stay empty).
     void build_solvable(const std::vector<graph::Block>& order) {
         std::vector<std::vector<std::int32_t>> rows(static_cast<std::size_t>(cs_.incidence.rows));
@@ -145,13 +157,25 @@ private:
             const graph::Block& b = order[k];
             if (b.rows.size() < 2 || ready(k)) continue;
             for (std::int32_t c : b.columns) in_block[static_cast<std::size_t>(c)] = 1;
-            for (std::int32_t r : b.rows)
+            for (std::int32_t r : b.rows) {
+                // A constant coefficient within rounding noise of the row's largest one (the
+                // 2e-23 of a rotation matrix typed from a URDF's rpy) is no pivot: solving for
+                // it would divide by noise, so tearing must not assign through it.
+                std::vector<std::pair<std::int32_t, double>> candidates;
+                double largest = 0;
                 for (std::int32_t c : cs_.incidence.row(r)) {
+                    std::optional<double> coefficient = constant_coefficient(r, c);
+                    if (coefficient) largest = std::max(largest, std::abs(*coefficient));
                     if (!in_block[static_cast<std::size_t>(c)] || given(c)) continue;
-                    if (is_explicitly_solvable(
+                    if (!is_explicitly_solvable(
                             symbolic::solvability(sys_.dag, residual(r), symbol(c), is_unknown_)))
-                        rows[static_cast<std::size_t>(r)].push_back(c);
+                        continue;
+                    candidates.emplace_back(c, coefficient ? std::abs(*coefficient) : -1.0);
                 }
+                for (const auto& [c, size] : candidates)
+                    if (size < 0 || size >= noise_ratio * largest)
+                        rows[static_cast<std::size_t>(r)].push_back(c);
+            }
             for (std::int32_t c : b.columns) in_block[static_cast<std::size_t>(c)] = 0;
         }
         solvable_ = graph::Bipartite::from_rows(cs_.incidence.columns, rows);
