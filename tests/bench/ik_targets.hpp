@@ -1,0 +1,184 @@
+// The IK benchmark's target sets (issue 6), after the TRAC-IK protocol: joint vectors uniform
+// within the limits, their forward kinematics as the targets, solved from the mid-limit seed.
+// Shared by the KDL peer (ik_peer.cpp) and, later, lbrm's own IK benchmark, so both solve the
+// same poses. The sets are a pure function of (chain, limits, set, count, seed):
+//
+//   rng = std::mt19937_64(seed); u = (rng() >> 11) * 2^-53   (in [0, 1), 53 random bits)
+//   per target, per movable joint j in chain order: q_j = lower_j + u * (upper_j - lower_j)
+//
+// (std::uniform_real_distribution is left out: its algorithm is not fixed by the standard, so
+// another library or language could not reproduce the draws.)
+//
+//   random       the pose of q (KDL::ChainFkSolverPos_recursive)
+//   singular     q drawn as for `random`, then q_k = 0 for the elbow joint k (the iiwa's joint
+//                4: the arm stretched between shoulder and wrist), then its pose
+//   unreachable  the `random` pose with its position pushed `push` metres (1.5) further from
+//                the shoulder (the origin of movable joint 2) along the line shoulder -> tip;
+//                orientation kept
+//
+// Joint limits come from the chain file's `limit` records (tests/robot/urdf_chain.py writes
+// them; chain_file.hpp reads the records but does not keep them, so read_limits reads them).
+#pragma once
+
+#include <kdl/chain.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/frames.hpp>
+#include <kdl/jntarray.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace lbrm::ikbench {
+
+struct Limits {
+    std::vector<double> lower, upper;  ///< per movable joint, chain order (rad or m)
+    std::vector<double> mid() const {
+        std::vector<double> q(lower.size());
+        for (std::size_t j = 0; j < q.size(); ++j) q[j] = 0.5 * (lower[j] + upper[j]);
+        return q;
+    }
+    bool holds(const KDL::JntArray& q) const {
+        for (std::size_t j = 0; j < lower.size(); ++j)
+            if (!(q(j) >= lower[j] && q(j) <= upper[j])) return false;
+        return true;
+    }
+};
+
+/// The `limit LOWER UPPER` record of every movable segment of a chain file (format in
+/// tests/robot/urdf_chain.py); throws std::runtime_error("FILE:LINE: ...") when a revolute or
+/// prismatic segment has none or when a continuous joint is met (no finite range to draw from).
+inline Limits read_limits(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error(path + ": cannot read");
+    Limits limits;
+    std::string line, type, joint;
+    int number = 0, segment_line = 0;
+    bool have_limit = true;  // of the current movable segment
+    auto close_segment = [&] {
+        if (!have_limit)
+            throw std::runtime_error(path + ":" + std::to_string(segment_line) + ": joint `" +
+                                     joint + "` (" + type + ") has no `limit` record");
+    };
+    while (std::getline(in, line)) {
+        ++number;
+        if (auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+        std::istringstream fields(line);
+        std::string key;
+        if (!(fields >> key)) continue;
+        if (key == "segment") {
+            close_segment();
+            std::string child;
+            fields >> joint >> type >> child;
+            segment_line = number;
+            if (type == "continuous")
+                throw std::runtime_error(path + ":" + std::to_string(number) + ": joint `" +
+                                         joint + "` is continuous: no limits to sample within");
+            have_limit = type == "fixed";
+        } else if (key == "limit") {
+            double lo = 0, hi = 0;
+            if (!(fields >> lo >> hi) || !(lo <= hi))
+                throw std::runtime_error(path + ":" + std::to_string(number) +
+                                         ": expected `limit LOWER UPPER` with LOWER <= UPPER");
+            if (type != "fixed") {
+                limits.lower.push_back(lo);
+                limits.upper.push_back(hi);
+                have_limit = true;
+            }
+        }
+    }
+    close_segment();
+    return limits;
+}
+
+enum class Set { random, singular, unreachable };
+
+inline Set parse_set(const std::string& name) {
+    if (name == "random") return Set::random;
+    if (name == "singular") return Set::singular;
+    if (name == "unreachable") return Set::unreachable;
+    throw std::runtime_error("unknown set `" + name + "` (random, singular, unreachable)");
+}
+
+struct Target {
+    KDL::JntArray q;   ///< the joint vector drawn (whose pose is the target, before a push)
+    KDL::Frame pose;   ///< of the tip in the base frame
+    KDL::Vector shoulder;  ///< origin of movable joint 2 at q, base frame
+};
+
+struct TargetSet {
+    std::vector<Target> targets;
+    /// An upper bound on the distance from the shoulder to the tip (sum of the distances between
+    /// successive joint origins after joint 2, and to the tip): |target - shoulder| - reach is a
+    /// lower bound on the distance any configuration leaves to an unreachable target.
+    double reach = 0;
+};
+
+/// One draw in [0, 1) from the top 53 bits of the generator.
+inline double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+inline KDL::JntArray draw_within(const Limits& limits, std::mt19937_64& rng) {
+    KDL::JntArray q(static_cast<unsigned>(limits.lower.size()));
+    for (std::size_t j = 0; j < limits.lower.size(); ++j)
+        q(j) = limits.lower[j] + unit(rng) * (limits.upper[j] - limits.lower[j]);
+    return q;
+}
+
+/// Index of the segment of the chain's movable joint `k` (1-based).
+inline unsigned segment_of_joint(const KDL::Chain& chain, unsigned k) {
+    unsigned movable = 0;
+    for (unsigned s = 0; s < chain.getNrOfSegments(); ++s)
+        if (chain.getSegment(s).getJoint().getType() != KDL::Joint::Fixed && ++movable == k)
+            return s;
+    throw std::runtime_error("the chain has no movable joint " + std::to_string(k));
+}
+
+/// The target set (file comment). elbow: 1-based joint set to 0 in the singular set; 0 must lie
+/// within its limits.
+inline TargetSet make_targets(const KDL::Chain& chain, const Limits& limits, Set set, int count,
+                              std::uint64_t seed, unsigned elbow = 4, double push = 1.5) {
+    if (limits.lower.size() != chain.getNrOfJoints())
+        throw std::runtime_error("limits for " + std::to_string(limits.lower.size()) +
+                                 " joints, the chain has " +
+                                 std::to_string(chain.getNrOfJoints()));
+    if (set == Set::singular) {
+        if (elbow < 1 || elbow > limits.lower.size())
+            throw std::runtime_error("singular set: no joint " + std::to_string(elbow));
+        if (!(limits.lower[elbow - 1] <= 0 && 0 <= limits.upper[elbow - 1]))
+            throw std::runtime_error("singular set: q" + std::to_string(elbow) +
+                                     " = 0 is outside its limits");
+    }
+    KDL::ChainFkSolverPos_recursive fk(chain);
+    const unsigned shoulder_segment = segment_of_joint(chain, 2);
+    TargetSet out;
+    // A segment's child frame sits at its joint's origin (kdl_chain.hpp), so the distances
+    // between successive joint origins are the lengths of the segments' tip frames.
+    for (unsigned s = shoulder_segment + 1; s < chain.getNrOfSegments(); ++s)
+        out.reach += chain.getSegment(s).getFrameToTip().p.Norm();
+    std::mt19937_64 rng(seed);
+    for (int i = 0; i < count; ++i) {
+        Target t;
+        t.q = draw_within(limits, rng);
+        if (set == Set::singular) t.q(elbow - 1) = 0;
+        KDL::Frame shoulder_frame;
+        if (fk.JntToCart(t.q, t.pose) < 0 ||
+            fk.JntToCart(t.q, shoulder_frame, static_cast<int>(shoulder_segment) + 1) < 0)
+            throw std::runtime_error("forward kinematics failed");
+        t.shoulder = shoulder_frame.p;
+        if (set == Set::unreachable) {
+            KDL::Vector arm = t.pose.p - t.shoulder;
+            double length = arm.Norm();
+            if (length < 1e-9) throw std::runtime_error("unreachable set: tip at the shoulder");
+            t.pose.p = t.shoulder + arm * ((length + push) / length);
+        }
+        out.targets.push_back(t);
+    }
+    return out;
+}
+
+}  // namespace lbrm::ikbench
