@@ -25,12 +25,16 @@ target_link_libraries(read_result_file PRIVATE lbrm_results)
 
 set(samples ${CMAKE_CURRENT_BINARY_DIR}/samples)
 add_test(NAME export.samples COMMAND write_sample_gltf ${samples})
-set_tests_properties(export.samples PROPERTIES FIXTURES_SETUP export_samples LABELS export
-                     TIMEOUT 60)
+# and what `lbrm export` writes of a real model along a real run (lbr3.gltf, .glb, .wrl)
+add_test(NAME export.model
+         COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/export_model.py $<TARGET_FILE:lbrm>
+                 ${samples})
+set_tests_properties(export.samples export.model PROPERTIES FIXTURES_SETUP export_samples
+                     LABELS export TIMEOUT 300)
 
 add_test(NAME export.vrml_syntax
          COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_vrml.py ${samples}/iiwa.wrl
-                 ${samples}/mixed.wrl)
+                 ${samples}/mixed.wrl ${samples}/lbr3.wrl)
 add_test(NAME export.vrml_selftest
          COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_vrml.py --selftest
                  ${samples}/iiwa.wrl)
@@ -41,7 +45,8 @@ find_program(LBRM_TOVRMLX3D tovrmlx3d)
 if(LBRM_TOVRMLX3D)
     add_test(NAME export.vrml_castle
              COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_vrml.py --tovrmlx3d
-                     ${LBRM_TOVRMLX3D} ${samples}/iiwa.wrl ${samples}/mixed.wrl)
+                     ${LBRM_TOVRMLX3D} ${samples}/iiwa.wrl ${samples}/mixed.wrl
+                     ${samples}/lbr3.wrl)
     set_tests_properties(export.vrml_castle PROPERTIES FIXTURES_REQUIRED export_samples
                          LABELS export TIMEOUT 120)
 else()
@@ -75,7 +80,8 @@ set_tests_properties(export.npm_ci PROPERTIES FIXTURES_SETUP export_npm LABELS e
                      TIMEOUT 300 ENVIRONMENT "npm_config_update_notifier=false")
 add_test(NAME export.gltf_validator
          COMMAND ${LBRM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate_gltf.js ${samples}/iiwa.gltf
-                 ${samples}/iiwa.glb ${samples}/mixed.gltf ${samples}/mixed.glb)
+                 ${samples}/iiwa.glb ${samples}/mixed.gltf ${samples}/mixed.glb
+                 ${samples}/lbr3.gltf ${samples}/lbr3.glb)
 add_test(NAME export.gltf_selftest
          COMMAND ${LBRM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate_gltf.js --selftest
                  ${samples}/mixed.gltf)
