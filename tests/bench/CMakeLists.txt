@@ -50,6 +50,22 @@ add_test(NAME bench.robot_dynamics_peer_check
 set_tests_properties(bench.robot_dynamics_peer_check PROPERTIES LABELS bench TIMEOUT 60
                      FIXTURES_REQUIRED robot_chains)
 
+# KDL's position IK (NR_JL as TRAC-IK's benchmark loops it, with and without random restarts,
+# and LMA) on the IK benchmark's target sets (ik_targets.hpp), the peer of lbrm's IK (issue 6;
+# ik_bench.py). The smoke case checks the harness on 20 iiwa targets, not the time.
+if(orocos_kdl_FOUND)
+    add_executable(ik_peer ik_peer.cpp)
+    target_include_directories(ik_peer PRIVATE ${PROJECT_SOURCE_DIR}/tests/robot
+                               ${orocos_kdl_INCLUDE_DIRS})
+    target_link_libraries(ik_peer PRIVATE ${orocos_kdl_LIBRARIES} Eigen3::Eigen)
+    set_source_files_properties(ik_peer.cpp PROPERTIES COMPILE_OPTIONS "-O2")
+    add_test(NAME bench.ik_peer_smoke
+             COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/ik_bench.py
+                     --peer $<TARGET_FILE:ik_peer> --smoke
+                     --workdir ${CMAKE_CURRENT_BINARY_DIR}/ik_bench)
+    set_tests_properties(bench.ik_peer_smoke PROPERTIES LABELS bench TIMEOUT 120)
+endif()
+
 # The 7-DOF LBR 3 example (examples/lbr3/Lbr3Symmetric.lbr: motors, elastic gears, controllers):
 # real-time factor of `lbrm run`, and its residual evaluation against the hand-coded RNEA of the
 # same arm (lbr3_rtf.py; lbr3_rtf_bench compiled with -O2 like the peers). The smoke case checks

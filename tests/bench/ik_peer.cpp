@@ -6,7 +6,8 @@
 //
 //   ik_peer CHAIN --set random|singular|unreachable --samples N --random-seed S
 //           --solver nr_jl|nr_jl_rr|lma [--max-iterations K] [--attempt-iterations R]
-//           [--eps E] [--elbow J] [--dump-targets FILE]
+//           [--eps E] [--elbow J] [--distance D] [--further] [--rotation-weight W]
+//           [--dump-targets FILE]
 //
 // Solvers (all with ChainFkSolverPos_recursive; NR_JL with ChainIkSolverVel_pinv):
 //   nr_jl     TRAC-IK's benchmark of KDL (trac_ik_examples/src/ik_tests.cpp): NR_JL built with
@@ -16,11 +17,17 @@
 //   nr_jl_rr  the same with random restarts (TRAC-IK's "KDL-RR", kdl_tl.cpp): a new seed
 //             uniform within the limits when a step leaves q unchanged (|dq| <= FLT_EPSILON,
 //             stuck at a limit) or, when R > 0, after R steps since the last (re)start.
-//   lma       ChainIkSolverPos_LMA, weights 1 on all 6 components, its own eps and maxiter K;
-//             it ignores joint limits, so a result outside them counts as a violation (and a
-//             failure).
-// K defaults to 1000 for the Newton solvers (about 5 ms here: the program prints the measured
-// time per step, so the equivalence can be checked) and 500 (KDL's default) for LMA.
+//   lma       ChainIkSolverPos_LMA, weights 1 on the position and W (1; KDL's default is 0.01)
+//             on the rotation components, its own eps and maxiter K; it ignores joint limits,
+//             so a result outside them counts as a violation (and a failure).
+// --distance and --further shape the unreachable set (ik_targets.hpp), --elbow the singular one.
+// On the unreachable set the Newton solvers report their last iterate (after a restart: that of
+// the last attempt), as KDL and TRAC-IK return it.
+// K defaults to 1000 for the Newton solvers and 500 (KDL's default) for LMA. TRAC-IK's 5 ms
+// hold about 450 steps at the 11 us per step measured on this shared 2-core machine (the program
+// prints its measured time per step), 1000 to 1700 at the 3 to 5 us of a desktop; plain nr_jl
+// hardly gains past 300 steps (500 iiwa targets: 36.6 % at 300, 37.8 % at 1000, 38.6 % at
+// 3000), the restarting loop does (77.0, 88.6, 92.4 %).
 //
 // Output: the set, success rate, time (std::chrono::steady_clock, ms per target; all targets,
 // and the successful ones as TRAC-IK averages), iterations, limit violations, for the
@@ -60,7 +67,8 @@ struct Options {
     std::uint64_t seed = 1;
     long max_iterations = -1;  // -1: the solver's default
     long attempt_iterations = 0;
-    double eps = 1e-5;
+    double eps = 1e-5, distance = 1.5, rotation_weight = 1;
+    bool further = false;
     unsigned elbow = 4;
 };
 
@@ -68,7 +76,8 @@ struct Options {
     std::fprintf(stderr,
                  "ik_peer: error: %s\nusage: ik_peer CHAIN --set random|singular|unreachable "
                  "--samples N --random-seed S --solver nr_jl|nr_jl_rr|lma [--max-iterations K] "
-                 "[--attempt-iterations R] [--eps E] [--elbow J] [--dump-targets FILE]\n",
+                 "[--attempt-iterations R] [--eps E] [--elbow J] [--distance D] [--further] "
+                 "[--rotation-weight W] [--dump-targets FILE]\n",
                  what.c_str());
     std::exit(64);
 }
@@ -87,6 +96,14 @@ Options parse(int argc, char** argv) {
                   ", got `" + text + "`");
         return v;
     };
+    auto real = [&](const std::string& text, const char* flag, bool zero_ok) {
+        char* end = nullptr;
+        double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end || !(v > 0 || (zero_ok && v == 0)))
+            usage(std::string(flag) + ": expected a " + (zero_ok ? "non-negative" : "positive") +
+                  " number, got `" + text + "`");
+        return v;
+    };
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];
         if (a == "--set") o.set_name = number(i, "--set");
@@ -101,12 +118,12 @@ Options parse(int argc, char** argv) {
                 integer(number(i, "--attempt-iterations"), "--attempt-iterations", 0);
         else if (a == "--elbow") o.elbow = static_cast<unsigned>(integer(number(i, "--elbow"), "--elbow", 1));
         else if (a == "--dump-targets") o.dump_path = number(i, "--dump-targets");
-        else if (a == "--eps") {
-            std::string text = number(i, "--eps");
-            char* end = nullptr;
-            o.eps = std::strtod(text.c_str(), &end);
-            if (text.empty() || *end || !(o.eps > 0)) usage("--eps: expected a positive number");
-        } else if (!a.empty() && a[0] == '-') usage("unknown option `" + a + "`");
+        else if (a == "--eps") o.eps = real(number(i, "--eps"), "--eps", false);
+        else if (a == "--distance") o.distance = real(number(i, "--distance"), "--distance", false);
+        else if (a == "--further") o.further = true;
+        else if (a == "--rotation-weight")
+            o.rotation_weight = real(number(i, "--rotation-weight"), "--rotation-weight", true);
+        else if (!a.empty() && a[0] == '-') usage("unknown option `" + a + "`");
         else if (o.chain_path.empty()) o.chain_path = a;
         else usage("a second chain file `" + a + "`");
     }
@@ -234,7 +251,8 @@ int main(int argc, char** argv) {
         file_chain = lbrm::robot::read_chain(o.chain_path);
         limits = lbrm::ikbench::read_limits(o.chain_path);
         chain = lbrm::robot::kdl_chain(file_chain);
-        targets = lbrm::ikbench::make_targets(chain, limits, set, o.samples, o.seed, o.elbow);
+        targets = lbrm::ikbench::make_targets(chain, limits, set, o.samples, o.seed, o.elbow,
+                                                 o.distance, o.further);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "ik_peer: error: %s\n", e.what());
         return 65;
@@ -248,7 +266,8 @@ int main(int argc, char** argv) {
     std::unique_ptr<NewtonLoop> newton;
     std::unique_ptr<KDL::ChainIkSolverPos_LMA> lma;
     if (solver == Solver::lma) {
-        Eigen::Matrix<double, 6, 1> weights = Eigen::Matrix<double, 6, 1>::Ones();
+        Eigen::Matrix<double, 6, 1> weights;
+        weights << 1, 1, 1, o.rotation_weight, o.rotation_weight, o.rotation_weight;
         lma = std::make_unique<KDL::ChainIkSolverPos_LMA>(chain, weights, o.eps,
                                                           static_cast<int>(budget));
     } else {
@@ -302,8 +321,8 @@ int main(int argc, char** argv) {
                 o.set_name.c_str(), o.samples, static_cast<unsigned long long>(o.seed),
                 o.solver_name.c_str());
     if (solver == Solver::lma)
-        std::printf("  budget: LMA maxiter %ld, eps %g (weights 1 on all 6 components)\n", budget,
-                    o.eps);
+        std::printf("  budget: LMA maxiter %ld, eps %g, weights 1 on position, %g on rotation\n",
+                    budget, o.eps, o.rotation_weight);
     else
         std::printf("  budget: %ld Newton steps per target%s, eps %g; measured %.2f us per step "
                     "(so the budget is about %.2f ms here)\n",
@@ -316,6 +335,9 @@ int main(int argc, char** argv) {
                         : "",
                     o.eps, total_iterations ? 1000 * total_ms / total_iterations : NAN,
                     total_iterations ? budget * total_ms / total_iterations : NAN);
+    if (set == Set::unreachable)
+        std::printf("  targets moved %s %g m from the shoulder\n", o.further ? "a further" : "to",
+                    o.distance);
     std::printf("  success: %d/%d (%.2f %%)\n", solved, o.samples, success);
     std::printf("  time per target (ms): mean %.4f, median %.4f, p95 %.4f; solved ones only: "
                 "mean %.4f\n",

@@ -12,9 +12,12 @@
 //   random       the pose of q (KDL::ChainFkSolverPos_recursive)
 //   singular     q drawn as for `random`, then q_k = 0 for the elbow joint k (the iiwa's joint
 //                4: the arm stretched between shoulder and wrist), then its pose
-//   unreachable  the `random` pose with its position pushed `push` metres (1.5) further from
-//                the shoulder (the origin of movable joint 2) along the line shoulder -> tip;
-//                orientation kept
+//   unreachable  the `random` pose with its position moved along the line shoulder -> tip
+//                (the shoulder: the origin of movable joint 2) to `distance` metres (1.5)
+//                from the shoulder; orientation kept. Issue 6's "pushed 1.5 m from the
+//                shoulder", read so that its figures come out: KDL's LMA leaves 0.62 m where
+//                0.55 m (1.5 m less the iiwa's reach of 0.946 m) is possible. With `further`
+//                the position is moved `distance` metres further from the shoulder instead.
 //
 // Joint limits come from the chain file's `limit` records (tests/robot/urdf_chain.py writes
 // them; chain_file.hpp reads the records but does not keep them, so read_limits reads them).
@@ -106,7 +109,7 @@ inline Set parse_set(const std::string& name) {
 }
 
 struct Target {
-    KDL::JntArray q;   ///< the joint vector drawn (whose pose is the target, before a push)
+    KDL::JntArray q;   ///< the joint vector drawn (its pose is the target, moved in the unreachable set)
     KDL::Frame pose;   ///< of the tip in the base frame
     KDL::Vector shoulder;  ///< origin of movable joint 2 at q, base frame
 };
@@ -141,7 +144,8 @@ inline unsigned segment_of_joint(const KDL::Chain& chain, unsigned k) {
 /// The target set (file comment). elbow: 1-based joint set to 0 in the singular set; 0 must lie
 /// within its limits.
 inline TargetSet make_targets(const KDL::Chain& chain, const Limits& limits, Set set, int count,
-                              std::uint64_t seed, unsigned elbow = 4, double push = 1.5) {
+                              std::uint64_t seed, unsigned elbow = 4, double distance = 1.5,
+                              bool further = false) {
     if (limits.lower.size() != chain.getNrOfJoints())
         throw std::runtime_error("limits for " + std::to_string(limits.lower.size()) +
                                  " joints, the chain has " +
@@ -174,7 +178,7 @@ inline TargetSet make_targets(const KDL::Chain& chain, const Limits& limits, Set
             KDL::Vector arm = t.pose.p - t.shoulder;
             double length = arm.Norm();
             if (length < 1e-9) throw std::runtime_error("unreachable set: tip at the shoulder");
-            t.pose.p = t.shoulder + arm * ((length + push) / length);
+            t.pose.p = t.shoulder + arm * ((further ? length + distance : distance) / length);
         }
         out.targets.push_back(t);
     }
