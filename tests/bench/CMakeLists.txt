@@ -61,8 +61,8 @@ if(orocos_kdl_FOUND)
     set_source_files_properties(ik_peer.cpp PROPERTIES COMPILE_OPTIONS "-O2")
     add_test(NAME bench.ik_peer_smoke
              COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/ik_bench.py
-                     --peer $<TARGET_FILE:ik_peer> --smoke
-                     --workdir ${CMAKE_CURRENT_BINARY_DIR}/ik_bench)
+                     --peer $<TARGET_FILE:ik_peer> --robots ${PROJECT_SOURCE_DIR}/../shared/robots
+                     --smoke --workdir ${CMAKE_CURRENT_BINARY_DIR}/ik_bench)
     set_tests_properties(bench.ik_peer_smoke PROPERTIES LABELS bench TIMEOUT 120)
 endif()
 

@@ -27,7 +27,8 @@ import urdf_chain  # noqa: E402  (tests/robot)
 
 ROBOTS = {  # name: (URDF, tip, sets)
     "iiwa14": ("lbr_iiwa_14_r820.urdf", "tool0", ("random", "singular", "unreachable")),
-    # The Panda's joint 4 lies within [-3.07, -0.07]: no q4 = 0 elbow set.
+    # No elbow set for the Panda: q4 = 0 is its joint 4's upper limit and, with the 0.0825 m
+    # offsets at its elbow, not a stretched (singular) arm.
     "panda": ("panda_from_pardi_trac_ik_standalone.urdf", "panda_link8",
               ("random", "unreachable")),
 }

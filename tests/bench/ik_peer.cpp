@@ -84,48 +84,46 @@ struct Options {
 
 Options parse(int argc, char** argv) {
     Options o;
-    auto number = [&](int& i, const char* flag) -> std::string {
-        if (i + 1 >= argc) usage(std::string(flag) + " needs a value");
+    std::string flag;
+    auto value = [&](int& i) -> std::string {
+        if (i + 1 >= argc) usage(flag + " needs a value");
         return argv[++i];
     };
-    auto integer = [&](const std::string& text, const char* flag, long min) {
+    auto integer = [&](int& i, long min) {
+        std::string text = value(i);
         char* end = nullptr;
         long v = std::strtol(text.c_str(), &end, 10);
         if (text.empty() || *end || v < min)
-            usage(std::string(flag) + ": expected an integer >= " + std::to_string(min) +
-                  ", got `" + text + "`");
+            usage(flag + ": expected an integer >= " + std::to_string(min) + ", got `" + text +
+                  "`");
         return v;
     };
-    auto real = [&](const std::string& text, const char* flag, bool zero_ok) {
+    auto real = [&](int& i, bool zero_ok) {
+        std::string text = value(i);
         char* end = nullptr;
         double v = std::strtod(text.c_str(), &end);
         if (text.empty() || *end || !(v > 0 || (zero_ok && v == 0)))
-            usage(std::string(flag) + ": expected a " + (zero_ok ? "non-negative" : "positive") +
+            usage(flag + ": expected a " + (zero_ok ? "non-negative" : "positive") +
                   " number, got `" + text + "`");
         return v;
     };
     for (int i = 1; i < argc; ++i) {
-        std::string a = argv[i];
-        if (a == "--set") o.set_name = number(i, "--set");
-        else if (a == "--solver") o.solver_name = number(i, "--solver");
-        else if (a == "--samples") o.samples = static_cast<int>(integer(number(i, "--samples"), "--samples", 1));
-        else if (a == "--random-seed")
-            o.seed = static_cast<std::uint64_t>(integer(number(i, "--random-seed"), "--random-seed", 0));
-        else if (a == "--max-iterations")
-            o.max_iterations = integer(number(i, "--max-iterations"), "--max-iterations", 1);
-        else if (a == "--attempt-iterations")
-            o.attempt_iterations =
-                integer(number(i, "--attempt-iterations"), "--attempt-iterations", 0);
-        else if (a == "--elbow") o.elbow = static_cast<unsigned>(integer(number(i, "--elbow"), "--elbow", 1));
-        else if (a == "--dump-targets") o.dump_path = number(i, "--dump-targets");
-        else if (a == "--eps") o.eps = real(number(i, "--eps"), "--eps", false);
-        else if (a == "--distance") o.distance = real(number(i, "--distance"), "--distance", false);
-        else if (a == "--further") o.further = true;
-        else if (a == "--rotation-weight")
-            o.rotation_weight = real(number(i, "--rotation-weight"), "--rotation-weight", true);
-        else if (!a.empty() && a[0] == '-') usage("unknown option `" + a + "`");
-        else if (o.chain_path.empty()) o.chain_path = a;
-        else usage("a second chain file `" + a + "`");
+        flag = argv[i];
+        if (flag == "--set") o.set_name = value(i);
+        else if (flag == "--solver") o.solver_name = value(i);
+        else if (flag == "--samples") o.samples = static_cast<int>(integer(i, 1));
+        else if (flag == "--random-seed") o.seed = static_cast<std::uint64_t>(integer(i, 0));
+        else if (flag == "--max-iterations") o.max_iterations = integer(i, 1);
+        else if (flag == "--attempt-iterations") o.attempt_iterations = integer(i, 0);
+        else if (flag == "--elbow") o.elbow = static_cast<unsigned>(integer(i, 1));
+        else if (flag == "--dump-targets") o.dump_path = value(i);
+        else if (flag == "--eps") o.eps = real(i, false);
+        else if (flag == "--distance") o.distance = real(i, false);
+        else if (flag == "--further") o.further = true;
+        else if (flag == "--rotation-weight") o.rotation_weight = real(i, true);
+        else if (!flag.empty() && flag[0] == '-') usage("unknown option `" + flag + "`");
+        else if (o.chain_path.empty()) o.chain_path = flag;
+        else usage("a second chain file `" + flag + "`");
     }
     if (o.chain_path.empty()) usage("no chain file");
     return o;
@@ -258,7 +256,8 @@ int main(int argc, char** argv) {
         return 65;
     }
     if (!o.dump_path.empty()) dump_targets(o.dump_path, targets.targets);
-    const long budget = o.max_iterations > 0 ? o.max_iterations : solver == Solver::lma ? 500 : 1000;
+    const long budget =
+        o.max_iterations > 0 ? o.max_iterations : solver == Solver::lma ? 500 : 1000;
 
     const unsigned n = chain.getNrOfJoints();
     KDL::ChainFkSolverPos_recursive fk(chain);

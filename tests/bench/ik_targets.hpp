@@ -109,7 +109,7 @@ inline Set parse_set(const std::string& name) {
 }
 
 struct Target {
-    KDL::JntArray q;   ///< the joint vector drawn (its pose is the target, moved in the unreachable set)
+    KDL::JntArray q;   ///< the joint vector drawn (its pose is the target; moved if unreachable)
     KDL::Frame pose;   ///< of the tip in the base frame
     KDL::Vector shoulder;  ///< origin of movable joint 2 at q, base frame
 };
