@@ -51,8 +51,8 @@ SMOKE_FLOORS = {("random", "nr_jl"): 25.0, ("random", "nr_jl_rr"): 80.0,
 LINE = re.compile(r"^ik-benchmark: success=(?P<success>[0-9.]+) mean_ms=(?P<mean_ms>[0-9.]+) "
                   r"median_ms=(?P<median_ms>[0-9.]+) p95_ms=(?P<p95_ms>[0-9.]+) "
                   r"mean_iter=(?P<mean_iter>[0-9.]+) limit_violations=(?P<limit_violations>\d+)$")
-LEFT = re.compile(r"distance left to the target: mean (?P<left>[0-9.]+) m.*lower bound .*: "
-                  r"mean (?P<bound>[0-9.]+) m")
+LEFT = re.compile(r"distance left to the target: mean (?P<left>[0-9.]+) m.*\n"
+                  r".*best possible: at most (?P<best>[0-9.]+) m .*at least (?P<bound>[0-9.]+) m")
 
 
 class BenchError(Exception):
@@ -98,8 +98,8 @@ def smoke(peer, chain):
         for solver in SOLVERS:
             first = run(peer, chain, set_name, solver, 20, 1)
             again = run(peer, chain, set_name, solver, 20, 1)
-            left = (f" left {first['left']:.3f} m (bound {first['bound']:.3f} m)"
-                    if "left" in first else "")
+            left = (f" left {first['left']:.3f} m (best {first['best']:.3f} m, bound "
+                    f"{first['bound']:.3f} m)" if "left" in first else "")
             print(f"{set_name:12} {solver:12} success {first['success']:6.2f} % "
                   f"mean_iter {first['mean_iter']:7.1f} violations "
                   f"{int(first['limit_violations'])}{left}")
@@ -114,9 +114,10 @@ def smoke(peer, chain):
             if set_name == "unreachable":
                 if first["success"] != 0:
                     failures.append(f"unreachable {solver}: {first['success']} % solved")
-                if first["left"] < first["bound"] - 1e-9:
-                    failures.append(f"unreachable {solver}: {first['left']} m left, below the "
-                                    f"lower bound {first['bound']} m")
+                if first["left"] < first["bound"] - 1e-9 or first["best"] < first["bound"] - 1e-9:
+                    failures.append(f"unreachable {solver}: {first['left']} m left, best found "
+                                    f"{first['best']} m, below the lower bound "
+                                    f"{first['bound']} m")
             if solver != "lma" and first["limit_violations"] != 0:
                 failures.append(f"{set_name} {solver}: NR_JL broke a joint limit")
     for f in failures:
@@ -135,10 +136,11 @@ def full(peer, robots, workdir, random_count, other_count, seed):
                 sys.stdout.write(figures["text"])
                 rows.append((name, set_name, count, solver, figures))
     print("\n| robot | set | targets | solver | success % | mean ms | median ms | p95 ms | "
-          "mean iter | limit viol. | left m (bound m) |")
+          "mean iter | limit viol. | left m (best, bound m) |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name, set_name, count, solver, f in rows:
-        left = f"{f['left']:.3f} ({f['bound']:.3f})" if "left" in f else ""
+        left = (f"{f['left']:.3f} ({f['best']:.3f}, {f['bound']:.3f})" if "left" in f
+                else "")
         print(f"| {name} | {set_name} | {count} | {solver} | {f['success']:.2f} | "
               f"{f['mean_ms']:.3f} | {f['median_ms']:.3f} | {f['p95_ms']:.3f} | "
               f"{f['mean_iter']:.1f} | {int(f['limit_violations'])} | {left} |")

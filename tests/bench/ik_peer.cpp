@@ -273,7 +273,7 @@ int main(int argc, char** argv) {
         newton = std::make_unique<NewtonLoop>(chain, limits, o.eps);
     }
 
-    std::vector<double> ms, ms_solved, iterations, left, left_bound;
+    std::vector<double> ms, ms_solved, iterations, left, left_bound, left_best;
     int solved = 0, violations = 0;
     long restarts = 0;
     double total_ms = 0;
@@ -310,6 +310,7 @@ int main(int argc, char** argv) {
             fk.JntToCart(out.q, f);
             left.push_back((f.p - t.pose.p).Norm());
             left_bound.push_back(std::max(0.0, (t.pose.p - t.shoulder).Norm() - targets.reach));
+            left_best.push_back(lbrm::ikbench::closest_distance(chain, limits, t, 4, o.seed + i));
         }
     }
 
@@ -345,10 +346,13 @@ int main(int argc, char** argv) {
                 percentile(iterations, 50), percentile(iterations, 95));
     if (solver == Solver::nr_jl_rr) std::printf(", restarts %ld", restarts);
     std::printf("\n  limit violations: %d (results outside a joint limit)\n", violations);
-    if (set == Set::unreachable)
-        std::printf("  distance left to the target: mean %.4f m, median %.4f m; lower bound "
-                    "(|target - shoulder| - reach %.4f m): mean %.4f m\n",
-                    mean(left), percentile(left, 50), targets.reach, mean(left_bound));
+    if (set == Set::unreachable) {
+        std::printf("  distance left to the target: mean %.4f m, median %.4f m\n", mean(left),
+                    percentile(left, 50));
+        std::printf("  best possible: at most %.4f m (mean of the closest found within the "
+                    "limits), at least %.4f m (|target - shoulder| - reach %.4f m)\n",
+                    mean(left_best), mean(left_bound), targets.reach);
+    }
     std::printf("ik-benchmark: success=%.2f mean_ms=%.4f median_ms=%.4f p95_ms=%.4f mean_iter=%.1f "
                 "limit_violations=%d\n",
                 success, mean(ms), percentile(ms, 50), percentile(ms, 95), mean(iterations),

@@ -25,9 +25,14 @@
 
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/frames.hpp>
+#include <kdl/jacobian.hpp>
 #include <kdl/jntarray.hpp>
 
+#include <Eigen/Dense>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -183,6 +188,66 @@ inline TargetSet make_targets(const KDL::Chain& chain, const Limits& limits, Set
         out.targets.push_back(t);
     }
     return out;
+}
+
+/// The smallest distance (m) from the tip to a target position found within the limits, an
+/// upper bound on the best possible one for an unreachable target (position only, orientation
+/// ignored). Bound-constrained Gauss-Newton: joints at a limit that the gradient pushes outward
+/// are held, the others take a damped least-squares step (damping: the stretched arm that is
+/// the answer is singular), halved until the distance drops; from each start, the best kept.
+/// Starts: the drawn q (its tip lies on the line shoulder -> target), the mid-limit seed and
+/// `random_starts` draws from a generator seeded with `seed`.
+inline double closest_distance(const KDL::Chain& chain, const Limits& limits, const Target& t,
+                               int random_starts = 4, std::uint64_t seed = 1) {
+    KDL::ChainFkSolverPos_recursive fk(chain);
+    KDL::ChainJntToJacSolver jac_solver(chain);
+    const unsigned n = chain.getNrOfJoints();
+    KDL::Jacobian jac(n);
+    auto distance = [&](const KDL::JntArray& q) {
+        KDL::Frame f;
+        fk.JntToCart(q, f);
+        return (t.pose.p - f.p).Norm();
+    };
+    std::vector<KDL::JntArray> starts{t.q};
+    KDL::JntArray mid(n);
+    for (unsigned j = 0; j < n; ++j) mid(j) = 0.5 * (limits.lower[j] + limits.upper[j]);
+    starts.push_back(mid);
+    std::mt19937_64 rng(seed);
+    for (int k = 0; k < random_starts; ++k) starts.push_back(draw_within(limits, rng));
+    double best = INFINITY;
+    for (KDL::JntArray q : starts) {
+        double d = distance(q);
+        for (int iteration = 0; iteration < 300; ++iteration) {
+            KDL::Frame f;
+            fk.JntToCart(q, f);
+            jac_solver.JntToJac(q, jac);
+            Eigen::Vector3d e(t.pose.p.x() - f.p.x(), t.pose.p.y() - f.p.y(),
+                              t.pose.p.z() - f.p.z());
+            Eigen::MatrixXd J = jac.data.topRows(3);
+            Eigen::VectorXd g = J.transpose() * e;  // descent direction of |e|^2 / 2
+            for (unsigned j = 0; j < n; ++j)
+                if ((q(j) <= limits.lower[j] && g(j) < 0) || (q(j) >= limits.upper[j] && g(j) > 0))
+                    J.col(j).setZero();
+            Eigen::Matrix3d A = J * J.transpose() + 1e-4 * Eigen::Matrix3d::Identity();
+            Eigen::VectorXd step = J.transpose() * A.ldlt().solve(e);
+            bool improved = false;
+            for (double scale = 1; scale > 1e-4; scale *= 0.5) {
+                KDL::JntArray trial(n);
+                for (unsigned j = 0; j < n; ++j)
+                    trial(j) = std::clamp(q(j) + scale * step(j), limits.lower[j], limits.upper[j]);
+                double dt = distance(trial);
+                if (dt < d - 1e-12) {
+                    q = trial;
+                    d = dt;
+                    improved = true;
+                    break;
+                }
+            }
+            if (!improved) break;
+        }
+        best = std::min(best, d);
+    }
+    return best;
 }
 
 }  // namespace lbrm::ikbench
