@@ -31,7 +31,8 @@
 //
 // Output: the set, success rate, time (std::chrono::steady_clock, ms per target; all targets,
 // and the successful ones as TRAC-IK averages), iterations, limit violations, for the
-// unreachable set the distance left against the lower bound of ik_targets.hpp; then one line
+// unreachable set the distance left and the best possible one, bracketed (closest_distance above,
+// |target - shoulder| - reach below, ik_targets.hpp; not timed); then one line
 //   ik-benchmark: success=<percent> mean_ms=<x> median_ms=<x> p95_ms=<x> mean_iter=<x>
 //   limit_violations=<n>
 // Exit status 64 on a usage error, 65 on a bad chain file.
