@@ -71,16 +71,22 @@ struct Matrix {
     /// Column `c` of a text matrix, trailing NULs and blanks dropped.
     std::string column_text(std::size_t c) const {
         std::string s;
-        for (std::size_t r = 0; r < rows; ++r) s += static_cast<char>(at(r, c));
-        std::size_t end = s.find('\0');
-        if (end != std::string::npos) s.resize(end);
-        while (!s.empty() && s.back() == ' ') s.pop_back();
-        return s;
+        for (std::size_t r = 0; r < rows; ++r) s += character(at(r, c));
+        return trimmed(std::move(s));
     }
     /// Row `r` of a text matrix (Aclass is read by rows).
     std::string row_text(std::size_t r) const {
         std::string s;
-        for (std::size_t c = 0; c < cols; ++c) s += static_cast<char>(at(r, c));
+        for (std::size_t c = 0; c < cols; ++c) s += character(at(r, c));
+        return trimmed(std::move(s));
+    }
+    /// A text matrix element as a byte; a value no byte has (a corrupt file) becomes `?`
+    /// rather than an out-of-range conversion.
+    static char character(double v) {
+        if (!(v >= 0 && v < 256)) return '?';
+        return static_cast<char>(static_cast<unsigned char>(v));
+    }
+    static std::string trimmed(std::string s) {
         std::size_t end = s.find('\0');
         if (end != std::string::npos) s.resize(end);
         while (!s.empty() && s.back() == ' ') s.pop_back();
