@@ -26,6 +26,8 @@ struct ComponentInfo {
     bool is_connector = false;
     bool is_protected = false;
     std::string declared_in;  ///< the base class that declares it; "" for the class itself
+
+    bool is_parameter() const { return variability == "parameter" || variability == "constant"; }
 };
 
 struct ClassInfo {

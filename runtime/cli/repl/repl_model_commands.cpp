@@ -123,8 +123,7 @@ bool ReplSession::list_members(const Args& args, const char* what) {
     bool values = kind == "parameters" && cls == current_;
     std::vector<const ComponentInfo*> chosen;
     for (const ComponentInfo& c : info->components) {
-        bool is_parameter = c.variability == "parameter" || c.variability == "constant";
-        if ((kind == "parameters" && is_parameter) || (kind == "connectors" && c.is_connector) ||
+        if ((kind == "parameters" && c.is_parameter()) || (kind == "connectors" && c.is_connector) ||
             kind == "components")
             chosen.push_back(&c);
     }
@@ -206,68 +205,49 @@ bool ReplSession::cmd_connectors(const Args& args, const std::string&) {
     return list_members(args, "connectors");
 }
 
-bool ReplSession::cmd_doc(const Args& args, const std::string&) {
-    if (args.size() != 1) return wrong_count(ws_->diags, "doc NAME   (or ?NAME)");
-    const std::string& name = args[0];
-    // a class (qualified, or relative to the current model's package)
-    std::optional<std::string> cls;
-    if (find_qualified(ws_->lib, name)) cls = name;
-    std::optional<ClassInfo> info;
-    std::string path;  // a component path of the current model, walked part by part
-    const ComponentInfo* component = nullptr;
-    if (!cls && !current_.empty()) {
-        std::string owner = current_;
-        std::size_t pos = 0;
-        while (pos <= name.size()) {
-            std::size_t dot = name.find('.', pos);
-            std::string part = name.substr(pos, dot == std::string::npos ? dot : dot - pos);
-            std::string bare = part.substr(0, part.find('['));
-            info = describe_class(ws_->lib, ws_->diags, owner);
-            if (!info) return false;
-            component = nullptr;
-            for (const ComponentInfo& c : info->components)
-                if (c.name == bare) component = &c;
-            if (!component) break;
-            path += (path.empty() ? "" : ".") + part;
-            if (dot == std::string::npos) break;
-            owner = component->type;
-            pos = dot + 1;
-        }
-        if (component && path == name) {
-            ComponentInfo c = *component;  // `info` is replaced below
-            out_ << fmt::format("{}: {}\n", name, c.declaration);
-            out_ << fmt::format("  type:        {}\n", c.type);
-            if (!c.description.empty()) out_ << fmt::format("  description: {}\n", c.description);
-            if (!c.unit.empty()) out_ << fmt::format("  unit:        {}\n", c.unit);
-            if (!c.min.empty()) out_ << fmt::format("  min:         {}\n", c.min);
-            if (!c.max.empty()) out_ << fmt::format("  max:         {}\n", c.max);
-            if (!c.start.empty()) out_ << fmt::format("  start:       {}\n", c.start);
-            if (!c.declared_in.empty()) out_ << fmt::format("  declared in: {}\n", c.declared_in);
-            if (c.variability == "parameter" || c.variability == "constant") {
-                syntax::Diagnostics quiet(ws_->sources);
-                if (auto v = value_texts({name}, quiet).front())
-                    out_ << fmt::format("  value:       {}\n", *v);
-            }
-            if (run_ && run_->table.has(name))
-                if (auto v = run_->table.value_at(name, run_->table.times().back()))
-                    out_ << fmt::format("  final value: {} (last simulation)\n", *v);
-            // a component of a model class: its class's documentation follows
-            ast::ClassDefPtr def = find_qualified(ws_->lib, c.type);
-            if (!def || def->restriction == ast::Restriction::Type) return true;
-            cls = c.type;
-            out_ << "\n";
-        }
+std::optional<ComponentInfo> ReplSession::find_component(const std::string& path) {
+    if (current_.empty()) return std::nullopt;
+    syntax::Diagnostics quiet(ws_->sources);  // a path that is no component is no error here
+    std::string owner = current_;
+    std::size_t pos = 0;
+    for (;;) {
+        std::size_t dot = path.find('.', pos);
+        std::string part = path.substr(pos, dot == std::string::npos ? dot : dot - pos);
+        std::string bare = part.substr(0, part.find('['));
+        std::optional<ClassInfo> info = describe_class(ws_->lib, quiet, owner);
+        if (!info) return std::nullopt;
+        auto found = std::find_if(info->components.begin(), info->components.end(),
+                                  [&](const ComponentInfo& c) { return c.name == bare; });
+        if (found == info->components.end()) return std::nullopt;
+        if (dot == std::string::npos) return *found;
+        owner = found->type;
+        pos = dot + 1;
     }
-    if (!cls) {
-        std::optional<std::string> relative = resolve_class(name);
-        if (!relative) {
-            if (!current_.empty())
-                ws_->diags.note({}, fmt::format("nor is it a component of `{}`", current_));
-            return false;
-        }
-        cls = relative;
+}
+
+void ReplSession::print_component_doc(const std::string& path, const ComponentInfo& c) {
+    out_ << fmt::format("{}: {}\n", path, c.declaration);
+    out_ << fmt::format("  type:        {}\n", c.type);
+    auto field = [&](const char* label, const std::string& value) {
+        if (!value.empty()) out_ << fmt::format("  {:<12} {}\n", label, value);
+    };
+    field("description:", c.description);
+    field("unit:", c.unit);
+    field("min:", c.min);
+    field("max:", c.max);
+    field("start:", c.start);
+    field("declared in:", c.declared_in);
+    if (c.is_parameter()) {
+        syntax::Diagnostics quiet(ws_->sources);
+        if (auto v = value_texts({path}, quiet).front()) field("value:", *v);
     }
-    info = describe_class(ws_->lib, ws_->diags, *cls);
+    if (run_ && run_->table.has(path))
+        if (auto v = run_->table.value_at(path, run_->table.times().back()))
+            out_ << fmt::format("  final value: {} (last simulation)\n", *v);
+}
+
+bool ReplSession::print_class_doc(const std::string& qualified) {
+    std::optional<ClassInfo> info = describe_class(ws_->lib, ws_->diags, qualified);
     if (!info) return false;
     out_ << fmt::format("{} {} {}\n", info->kind, info->name, quoted_description(info->description));
     if (!info->location.empty()) out_ << fmt::format("  defined at {}\n", info->location);
@@ -285,20 +265,16 @@ bool ReplSession::cmd_doc(const Args& args, const std::string&) {
             out_ << line << "\n";
         }
     };
-    auto is_parameter = [](const ComponentInfo& c) {
-        return c.variability == "parameter" || c.variability == "constant";
-    };
-    section("parameters", is_parameter);
+    section("parameters", [](const ComponentInfo& c) { return c.is_parameter(); });
     section("connectors", [](const ComponentInfo& c) { return c.is_connector; });
-    section("inputs and outputs", [&](const ComponentInfo& c) {
-        return !c.is_connector && !is_parameter(c) && !c.causality.empty();
+    section("inputs and outputs", [](const ComponentInfo& c) {
+        return !c.is_connector && !c.is_parameter() && !c.causality.empty();
     });
-    section("variables and components", [&](const ComponentInfo& c) {
-        return !c.is_connector && !is_parameter(c) && c.causality.empty();
+    section("variables and components", [](const ComponentInfo& c) {
+        return !c.is_connector && !c.is_parameter() && c.causality.empty();
     });
-    std::size_t hidden = static_cast<std::size_t>(std::count_if(
-        info->components.begin(), info->components.end(),
-        [](const ComponentInfo& c) { return c.is_protected; }));
+    auto hidden = std::count_if(info->components.begin(), info->components.end(),
+                                [](const ComponentInfo& c) { return c.is_protected; });
     if (hidden) out_ << fmt::format("  ({} protected components not shown)\n", hidden);
     if (!info->classes.empty()) {
         out_ << "classes:\n ";
@@ -306,6 +282,27 @@ bool ReplSession::cmd_doc(const Args& args, const std::string&) {
         out_ << "\n";
     }
     return true;
+}
+
+bool ReplSession::cmd_doc(const Args& args, const std::string&) {
+    if (args.size() != 1) return wrong_count(ws_->diags, "doc NAME   (or ?NAME)");
+    const std::string& name = args[0];
+    if (find_qualified(ws_->lib, name)) return print_class_doc(name);
+    if (std::optional<ComponentInfo> c = find_component(name)) {
+        print_component_doc(name, *c);
+        // a component of a model class: its class's documentation follows
+        ast::ClassDefPtr def = find_qualified(ws_->lib, c->type);
+        if (!def || def->restriction == ast::Restriction::Type) return true;
+        out_ << "\n";
+        return print_class_doc(c->type);
+    }
+    std::optional<std::string> relative = resolve_class(name);
+    if (!relative) {
+        if (!current_.empty())
+            ws_->diags.note({}, fmt::format("nor is it a component of `{}`", current_));
+        return false;
+    }
+    return print_class_doc(*relative);
 }
 
 bool ReplSession::cmd_check(const Args& args, const std::string&) {

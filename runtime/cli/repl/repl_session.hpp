@@ -17,6 +17,7 @@
 #include "lang/flatten/flat_model.hpp"
 #include "lang/library/library.hpp"
 #include "lang/syntax/diagnostics.hpp"
+#include "runtime/cli/repl/class_info.hpp"
 #include "runtime/cli/repl/result_table.hpp"
 
 #include <functional>
@@ -98,6 +99,11 @@ private:
     bool cmd_check(const Args& args, const std::string& rest);
     bool cmd_flatten(const Args& args, const std::string& rest);
     bool list_members(const Args& args, const char* what);
+    /// The component a dotted path names in the current model (through the components'
+    /// classes), if it is one.
+    std::optional<ComponentInfo> find_component(const std::string& path);
+    void print_component_doc(const std::string& path, const ComponentInfo& c);
+    bool print_class_doc(const std::string& qualified);
     // repl_result_commands.cpp
     bool cmd_simulate(const Args& args, const std::string& rest);
     bool cmd_variables(const Args& args, const std::string& rest);
