@@ -3,11 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
-#include <fstream>
 #include <limits>
 #include <numbers>
 
@@ -468,14 +465,7 @@ bool save_gltf(const std::string& path, const RobotDescription& robot, const Eig
         error = fmt::format("`{}`: {}", path, error);
         return false;
     }
-    std::ofstream out(path, std::ios::binary);
-    if (out) out.write(bytes->data(), static_cast<std::streamsize>(bytes->size()));
-    if (out) out.close();
-    if (!out) {
-        error = fmt::format("cannot write `{}`: {}", path, std::strerror(errno));
-        return false;
-    }
-    return true;
+    return write_scene_file(path, *bytes, error);
 }
 
 }  // namespace lbrm::robot

@@ -2,7 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <cmath>
 
 namespace lbrm::robot {
@@ -129,6 +135,26 @@ std::string check_scene(const RobotDescription& robot, const Eigen::VectorXd& q,
     if (!q.allFinite()) return "a joint value is not finite";
     if (motion) return check_motion(robot, *motion);
     return "";
+}
+
+bool write_scene_file(const std::string& path, const std::string& bytes, std::string& error) {
+    std::string tmp = fmt::format("{}.tmp-{}", path, static_cast<long>(::getpid()));
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (out) out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+        if (out) out.close();
+        if (!out) {
+            error = fmt::format("cannot write `{}`: {}", path, std::strerror(errno));
+            std::remove(tmp.c_str());
+            return false;
+        }
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+        error = fmt::format("cannot write `{}`: {}", path, std::strerror(errno));
+        std::remove(tmp.c_str());
+        return false;
+    }
+    return true;
 }
 
 }  // namespace lbrm::robot

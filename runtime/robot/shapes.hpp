@@ -61,6 +61,10 @@ struct Motion {
 /// distinct times, times that decrease, values that are not finite), or "".
 std::string check_motion(const RobotDescription& robot, const Motion& motion);
 
+/// Writes an export's bytes to `path`, atomically (a temporary beside it, renamed over it when
+/// complete); false with `error` naming the file and the system's reason.
+bool write_scene_file(const std::string& path, const std::string& bytes, std::string& error);
+
 /// What an export checks first: check(robot), q of dof() finite values, check_motion(); or "".
 std::string check_scene(const RobotDescription& robot, const Eigen::VectorXd& q,
                         const std::optional<Motion>& motion);

@@ -2,10 +2,7 @@
 
 #include <fmt/format.h>
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <numbers>
 
 namespace lbrm::robot {
@@ -181,14 +178,7 @@ bool save_vrml(const std::string& path, const RobotDescription& robot, const Eig
         error = fmt::format("`{}`: {}", path, error);
         return false;
     }
-    std::ofstream out(path, std::ios::binary);
-    if (out) out.write(text->data(), static_cast<std::streamsize>(text->size()));
-    if (out) out.close();
-    if (!out) {
-        error = fmt::format("cannot write `{}`: {}", path, std::strerror(errno));
-        return false;
-    }
-    return true;
+    return write_scene_file(path, *text, error);
 }
 
 }  // namespace lbrm::robot

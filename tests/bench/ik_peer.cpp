@@ -248,7 +248,7 @@ int main(int argc, char** argv) {
     lbrm::ikbench::TargetSet targets;
     try {
         file_chain = lbrm::robot::read_chain(o.chain_path);
-        limits = lbrm::ikbench::read_limits(o.chain_path);
+        limits = lbrm::ikbench::limits_of(file_chain, o.chain_path);
         chain = lbrm::robot::kdl_chain(file_chain);
         targets = lbrm::ikbench::make_targets(chain, limits, set, o.samples, o.seed, o.elbow,
                                                  o.distance, o.further);

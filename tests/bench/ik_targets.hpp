@@ -20,8 +20,10 @@
 //                the position is moved `distance` metres further from the shoulder instead.
 //
 // Joint limits come from the chain file's `limit` records (tests/robot/urdf_chain.py writes
-// them; chain_file.hpp reads the records but does not keep them, so read_limits reads them).
+// them, chain_file.hpp keeps them on each segment).
 #pragma once
+
+#include "chain_file.hpp"
 
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -58,49 +60,19 @@ struct Limits {
     }
 };
 
-/// The `limit LOWER UPPER` record of every movable segment of a chain file (format in
-/// tests/robot/urdf_chain.py); throws std::runtime_error("FILE:LINE: ...") when a revolute or
-/// prismatic segment has none or when a continuous joint is met (no finite range to draw from).
-inline Limits read_limits(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error(path + ": cannot read");
+/// The limits of every movable segment of a chain read from `path` (for messages); throws
+/// std::runtime_error when one has none (a continuous joint: no finite range to draw from).
+inline Limits limits_of(const robot::Chain& chain, const std::string& path) {
     Limits limits;
-    std::string line, type, joint;
-    int number = 0, segment_line = 0;
-    bool have_limit = true;  // of the current movable segment
-    auto close_segment = [&] {
-        if (!have_limit)
-            throw std::runtime_error(path + ":" + std::to_string(segment_line) + ": joint `" +
-                                     joint + "` (" + type + ") has no `limit` record");
-    };
-    while (std::getline(in, line)) {
-        ++number;
-        if (auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
-        std::istringstream fields(line);
-        std::string key;
-        if (!(fields >> key)) continue;
-        if (key == "segment") {
-            close_segment();
-            std::string child;
-            fields >> joint >> type >> child;
-            segment_line = number;
-            if (type == "continuous")
-                throw std::runtime_error(path + ":" + std::to_string(number) + ": joint `" +
-                                         joint + "` is continuous: no limits to sample within");
-            have_limit = type == "fixed";
-        } else if (key == "limit") {
-            double lo = 0, hi = 0;
-            if (!(fields >> lo >> hi) || !(lo <= hi))
-                throw std::runtime_error(path + ":" + std::to_string(number) +
-                                         ": expected `limit LOWER UPPER` with LOWER <= UPPER");
-            if (type != "fixed") {
-                limits.lower.push_back(lo);
-                limits.upper.push_back(hi);
-                have_limit = true;
-            }
-        }
+    for (const robot::Segment& s : chain.segments) {
+        if (s.type == robot::JointType::fixed) continue;
+        if (!s.limit)
+            throw std::runtime_error(path + ": joint `" + s.joint +
+                                     "` has no `limit` record (a continuous joint has no range "
+                                     "to sample within)");
+        limits.lower.push_back((*s.limit)[0]);
+        limits.upper.push_back((*s.limit)[1]);
     }
-    close_segment();
     return limits;
 }
 

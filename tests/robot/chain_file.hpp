@@ -8,6 +8,7 @@
 #include <array>
 #include <cstddef>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -25,6 +26,7 @@ struct Segment {
     std::array<double, 3> com_xyz{}, com_rpy{};  ///< inertial frame in the link frame
     double mass = 0;  ///< kg
     std::array<double, 6> inertia{};  ///< ixx ixy ixz iyy iyz izz about the CM (kg m^2)
+    std::optional<std::array<double, 2>> limit;  ///< lower, upper (rad or m), if given
 };
 
 struct Chain {
@@ -90,6 +92,8 @@ inline Chain read_chain(const std::string& path) {
         } else if (key == "limit") {
             double v[2];
             numbers(fields, v, 2);
+            if (!(v[0] <= v[1])) fail("expected `limit LOWER UPPER` with LOWER <= UPPER");
+            s.limit = std::array<double, 2>{v[0], v[1]};
         } else if (key == "inertial") {
             double v[13];
             numbers(fields, v, 13);

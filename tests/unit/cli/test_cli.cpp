@@ -1,6 +1,7 @@
 // The command line (cli.hpp): help, version, usage errors and exit codes, class choice, and the
 // check/flatten commands on small files.
 #include "runtime/cli/cli.hpp"
+#include "tests/unit/cli/cli_run.hpp"
 #include "runtime/cli/exit_codes.hpp"
 #include "runtime/cli/model_input.hpp"
 
@@ -19,24 +20,9 @@ using namespace lbrm::cli;
 
 namespace {
 
-struct Run {
-    int code = -1;
-    std::string out, err;
-};
-
-Run run(const std::vector<std::string>& args, std::optional<std::string> lbrm_path = {}) {
-    std::ostringstream out, err;
-    CommandContext ctx{out, err, std::move(lbrm_path)};
-    Run r;
-    r.code = run_cli(args, ctx);
-    r.out = out.str();
-    r.err = err.str();
-    return r;
-}
-
-bool contains(const std::string& text, const std::string& part) {
-    return text.find(part) != std::string::npos;
-}
+using lbrm::cli::test::contains;
+using lbrm::cli::test::Run;
+using lbrm::cli::test::run;
 
 struct TempDir : lbrm::test::TempDir {
     TempDir() : lbrm::test::TempDir("cli_test") {}

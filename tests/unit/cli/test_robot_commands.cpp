@@ -3,6 +3,7 @@
 #include "runtime/cli/cli.hpp"
 #include "runtime/cli/exit_codes.hpp"
 #include "runtime/robot/assembly.hpp"
+#include "tests/unit/cli/cli_run.hpp"
 #include "tests/unit/temp_dir.hpp"
 
 #include <doctest/doctest.h>
@@ -14,24 +15,9 @@ using namespace lbrm::cli;
 
 namespace {
 
-struct Run {
-    int code = -1;
-    std::string out, err;
-};
-
-Run run(const std::vector<std::string>& args) {
-    std::ostringstream out, err;
-    CommandContext ctx{out, err, std::nullopt};
-    Run r;
-    r.code = run_cli(args, ctx);
-    r.out = out.str();
-    r.err = err.str();
-    return r;
-}
-
-bool contains(const std::string& text, const std::string& part) {
-    return text.find(part) != std::string::npos;
-}
+using lbrm::cli::test::contains;
+using lbrm::cli::test::Run;
+using lbrm::cli::test::run;
 
 const char* two_arms = R"lbr(model TwoArms
   inner Lbrm.Mechanics.World world;
@@ -68,7 +54,7 @@ std::vector<std::string> codes(const std::vector<robot::AssemblyProblem>& proble
 }  // namespace
 
 TEST_CASE("fk and export: arms chosen with --arm, joint values checked, formats named") {
-    test::TempDir dir("robot_cli");
+    lbrm::test::TempDir dir("robot_cli");
     std::string file = dir.write("two_arms.lbr", two_arms);
     Run r = run({"fk", file, "--q", "0"});
     CHECK(r.code == exit_model);
@@ -105,7 +91,7 @@ TEST_CASE("fk and export: arms chosen with --arm, joint values checked, formats 
 }
 
 TEST_CASE("parts and assemble: unknown parts and kinds, names, files") {
-    test::TempDir dir("robot_cli");
+    lbrm::test::TempDir dir("robot_cli");
     Run r = run({"parts", "--kind", "links"});
     CHECK(r.code == exit_usage);
     CHECK(contains(r.err, "[L090]"));

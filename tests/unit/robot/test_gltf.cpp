@@ -17,9 +17,12 @@
 #include <string>
 #include <vector>
 
+#include "tests/unit/robot/random_robot.hpp"
 #include "tests/unit/temp_dir.hpp"
 
 using namespace lbrm::robot;
+using lbrm::robot::test::random_q;
+using lbrm::robot::test::random_robot;
 
 namespace {
 
@@ -251,37 +254,6 @@ struct Gltf {
 private:
     std::vector<int> parent_;
 };
-
-Eigen::Matrix3d random_rotation(std::mt19937& rng) {
-    std::normal_distribution<double> g;
-    return Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
-}
-
-/// A random chain of 1..8 joints, some prismatic, some with zero offsets.
-RobotDescription random_robot(std::mt19937& rng) {
-    std::uniform_real_distribution<double> u(-0.5, 0.5);
-    RobotDescription robot;
-    robot.name = "random";
-    robot.r_base = Eigen::Vector3d(u(rng), u(rng), u(rng));
-    robot.R_base = random_rotation(rng);
-    int n = std::uniform_int_distribution<int>(1, 8)(rng);
-    for (int i = 0; i < n; ++i) {
-        Joint j;
-        j.name = "j" + std::to_string(i);
-        j.type = rng() % 4 == 0 ? JointType::Prismatic : JointType::Revolute;
-        j.r = rng() % 5 == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(u(rng), u(rng), u(rng));
-        j.R = random_rotation(rng);
-        robot.joints.push_back(j);
-    }
-    return robot;
-}
-
-Eigen::VectorXd random_q(std::mt19937& rng, std::size_t n) {
-    std::uniform_real_distribution<double> u(-M_PI, M_PI);
-    Eigen::VectorXd q(static_cast<Eigen::Index>(n));
-    for (auto& x : q) x = u(rng);
-    return q;
-}
 
 double distance(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
     return (a.matrix() - b.matrix()).cwiseAbs().maxCoeff();

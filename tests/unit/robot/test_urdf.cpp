@@ -15,9 +15,11 @@
 #include <random>
 #include <string>
 
+#include "tests/unit/robot/random_robot.hpp"
 #include "tests/unit/temp_dir.hpp"
 
 using namespace lbrm::robot;
+using lbrm::robot::test::random_rotation;
 
 namespace {
 
@@ -52,11 +54,6 @@ Eigen::Matrix3d rpy_matrix(double roll, double pitch, double yaw) {
         .toRotationMatrix();
 }
 
-Eigen::Matrix3d random_rotation(std::mt19937& rng) {
-    std::normal_distribution<double> g;
-    Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
-    return q.normalized().toRotationMatrix();
-}
 
 /// A random valid robot: rotations anywhere (also exactly at pitch 90 degrees now and then),
 /// positive-definite inertias, limits on some joints only.

@@ -14,43 +14,20 @@
 #include <string>
 #include <vector>
 
+#include "tests/unit/robot/random_robot.hpp"
 #include "tests/unit/temp_dir.hpp"
 
 using namespace lbrm::robot;
+using lbrm::robot::test::random_q;
 
 namespace {
-
-Eigen::Matrix3d random_rotation(std::mt19937& rng) {
-    std::normal_distribution<double> g;
-    return Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
-}
-
+/// Quoted names and half turns: the VRML writer's hard cases.
 RobotDescription random_robot(std::mt19937& rng) {
-    std::uniform_real_distribution<double> u(-0.5, 0.5);
-    RobotDescription robot;
-    robot.name = "a \"quoted\" robot";
-    robot.r_base = Eigen::Vector3d(u(rng), u(rng), u(rng));
-    robot.R_base = random_rotation(rng);
-    int n = std::uniform_int_distribution<int>(1, 8)(rng);
-    for (int i = 0; i < n; ++i) {
-        Joint j;
-        j.name = "j" + std::to_string(i);
-        j.type = rng() % 4 == 0 ? JointType::Prismatic : JointType::Revolute;
-        j.r = rng() % 5 == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(u(rng), u(rng), u(rng));
-        j.R = i % 3 == 2
-                  ? Eigen::Matrix3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d(1, 1, 0).normalized()))
-                  : random_rotation(rng);  // some half turns: axis-angle's hard case
-        robot.joints.push_back(j);
-    }
-    return robot;
+    return lbrm::robot::test::random_robot(rng, "a \"quoted\" robot", true);
 }
+}  // namespace
 
-Eigen::VectorXd random_q(std::mt19937& rng, std::size_t n) {
-    std::uniform_real_distribution<double> u(-M_PI, M_PI);
-    Eigen::VectorXd q(static_cast<Eigen::Index>(n));
-    for (auto& x : q) x = u(rng);
-    return q;
-}
+namespace {
 
 std::vector<double> numbers(const std::string& text) {
     std::vector<double> out;
