@@ -951,7 +951,9 @@ flat::ExprPtr Flattener::translate(const ast::Expr& e, TranslateCtx& ctx) {
             for (auto& x : r) {
                 syntax::Diagnostics quiet(lib.sources());
                 auto t = expr::type_of(*x, type_ctx, quiet);
-                if (t && t->dims.size() < 2) x = expr::call(flat::Builtin::Matrix, {x}, e.span);
+                // (a type not known here, as of a function's local, may be a scalar too:
+                // matrix() of a matrix is the matrix)
+                if (!t || t->dims.size() < 2) x = expr::call(flat::Builtin::Matrix, {x}, e.span);
                 args.push_back(x);
             }
             rows.push_back(expr::call(flat::Builtin::Cat, std::move(args), e.span));
