@@ -106,11 +106,13 @@ lbrm_module(lbrm_robot DIRS runtime/robot DEPS lbrm_flatten Eigen3::Eigen fmt::f
 # (console_bridge) is captured by runtime/robot/urdf_import.cpp.
 find_package(urdfdom REQUIRED)
 target_link_libraries(lbrm_robot PRIVATE urdfdom::urdfdom_model)
+# Inverse kinematics with the stdlib's IK models (stdlib/Lbrm/IK), compiled once per robot.
+lbrm_module(lbrm_ik DIRS runtime/ik DEPS lbrm_solve lbrm_robot lbrm_lang)
 
 file(GLOB_RECURSE LBRM_CLI_SOURCES CONFIGURE_DEPENDS runtime/cli/*.cpp)
 list(FILTER LBRM_CLI_SOURCES EXCLUDE REGEX ".*/cli/main\\.cpp$")
 add_library(lbrm_cli STATIC ${LBRM_CLI_SOURCES} ${LBRM_STDLIB_CPP})
-target_link_libraries(lbrm_cli PUBLIC lbrm_lang lbrm_solve lbrm_results lbrm_robot)
+target_link_libraries(lbrm_cli PUBLIC lbrm_lang lbrm_solve lbrm_results lbrm_robot lbrm_ik)
 # the REPL's line editing: libedit (BSD licensed; GNU readline would make the binary GPL)
 find_path(LIBEDIT_INCLUDE_DIR histedit.h REQUIRED)
 find_library(LIBEDIT_LIBRARY edit REQUIRED)

@@ -6,7 +6,8 @@ const std::vector<Command>& commands() {
     static const std::vector<Command> all = {check_command(), flatten_command(), run_command(),
                                               repl_command(), fk_command(), export_command(),
                                               import_command(), parts_command(),
-                                              assemble_command()};
+                                              assemble_command(), ik_command(),
+                                              linearize_command()};
     return all;
 }
 

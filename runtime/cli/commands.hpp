@@ -47,6 +47,8 @@ Command export_command();
 Command import_command();
 Command parts_command();
 Command assemble_command();
+Command ik_command();
+Command linearize_command();
 
 /// The options every model command shares: --class, --lib, --timings, --help.
 std::vector<OptionSpec> model_options();

@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include <functional>
 
 namespace lbrm::robot {
@@ -84,6 +86,20 @@ std::optional<RobotDescription> describe_arm(library::Library& lib, syntax::Diag
     syntax::Diagnostics quiet(lib.sources());
     std::vector<std::optional<expr::Value>> limits =
         parameter_values(lib, class_name, prefix, {"phi_max", "w_max", "tau_max"}, quiet);
+    // else the arrays an imported model keeps beside its arm (lbr_writer.hpp): q_min, q_max,
+    // qd_max, tau_max, with 1e60 for a limit not given
+    std::vector<std::optional<expr::Value>> beside;
+    if (!limits[0] && !path.empty()) {
+        std::size_t dot = path.rfind('.');
+        std::string outer = dot == std::string::npos ? "" : path.substr(0, dot + 1);
+        beside = parameter_values(lib, class_name, outer, {"q_min", "q_max", "qd_max", "tau_max"}, quiet);
+    }
+    auto beside_limit = [&](std::size_t k, std::int64_t i) -> std::optional<double> {
+        if (k >= beside.size() || !beside[k] || !has_shape(*beside[k], {n})) return std::nullopt;
+        double x = beside[k]->as_real(i);
+        if (!std::isfinite(x) || std::abs(x) >= 1e60) return std::nullopt;
+        return x;
+    };
     for (std::int64_t i = 0; i < n; ++i) {
         Joint j;
         j.name = fmt::format("{}joint[{}]", prefix, i + 1);
@@ -108,6 +124,12 @@ std::optional<RobotDescription> describe_arm(library::Library& lib, syntax::Diag
         }
         j.limits.speed = limit(1);
         j.limits.effort = limit(2);
+        if (!limits[0]) {
+            j.limits.q_min = beside_limit(0, i);
+            j.limits.q_max = beside_limit(1, i);
+            j.limits.speed = beside_limit(2, i);
+            j.limits.effort = beside_limit(3, i);
+        }
         robot.joints.push_back(std::move(j));
     }
     if (std::string problem = check(robot); !problem.empty()) {

@@ -45,6 +45,7 @@ struct StepNewton {
         }
         bool ok = residuals(z, r);
         for (int iteration = 0; ok && iteration < 50; ++iteration) {
+            ++m.init_newton_iterations;
             for (Eigen::Index j = 0; j < n; ++j) {
                 const double h = 1e-7 * std::max(std::abs(z(j)), scale(j) * 1e-3);
                 trial = z;

@@ -31,6 +31,9 @@ struct LoadedModel {
     std::vector<double> frame;
     /// IDA component of each symbol (-1: none), for reinit and error messages.
     std::vector<std::int32_t> component_of_symbol;
+    /// Newton iterations of the initializations run on this model (statistics for callers
+    /// that initialize it many times, like lbrm ik)
+    std::int64_t init_newton_iterations = 0;
 
 private:
     struct Upgrade {

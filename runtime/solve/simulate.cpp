@@ -74,8 +74,9 @@ struct SampleClock {
 class Run {
 public:
     Run(const dae::Dae& dae, const eval::CompiledModel& model, const SimulationOptions& options,
-        Observer& observer, syntax::Diagnostics& diags)
-        : dae_(dae), model_(model), options_(options), observer_(observer), diags_(diags) {}
+        Observer& observer, syntax::Diagnostics& diags, LoadedModel* loaded = nullptr)
+        : dae_(dae), model_(model), options_(options), observer_(observer), diags_(diags),
+          m_(loaded) {}
 
     SimulationResult run();
 
@@ -173,7 +174,8 @@ private:
     Observer& observer_;
     syntax::Diagnostics& diags_;
     SimulationResult result_;
-    std::unique_ptr<LoadedModel> m_;
+    LoadedModel* m_ = nullptr;         ///< the model the run works on: owned_, or borrowed
+    std::unique_ptr<LoadedModel> owned_;
     std::unique_ptr<JacobianFill> jac_;
     std::unique_ptr<IdaSession> ida_;
     std::unique_ptr<EventHandler> events_;
@@ -464,10 +466,13 @@ bool Run::handle_event(double t, bool state_event, SimulationStatus& stop) {
 SimulationResult Run::run() {
     const Clock::time_point t0 = Clock::now();
     std::string error;
-    m_ = LoadedModel::load(dae_, model_, options_.backend, error);
     if (!m_) {
-        diags_.error("N002", syntax::Span{}, error);
-        return fail(error);
+        owned_ = LoadedModel::load(dae_, model_, options_.backend, error);
+        if (!owned_) {
+            diags_.error("N002", syntax::Span{}, error);
+            return fail(error);
+        }
+        m_ = owned_.get();
     }
     jac_ = std::make_unique<JacobianFill>(*m_);
     events_ = std::make_unique<EventHandler>(*m_);
@@ -592,6 +597,12 @@ SimulationResult simulate(const dae::Dae& dae, const eval::CompiledModel& model,
                           const SimulationOptions& options, Observer& observer,
                           syntax::Diagnostics& diags) {
     Run run(dae, model, options, observer, diags);
+    return run.run();
+}
+
+SimulationResult simulate(LoadedModel& loaded, const SimulationOptions& options, Observer& observer,
+                          syntax::Diagnostics& diags) {
+    Run run(loaded.dae, loaded.model, options, observer, diags, &loaded);
     return run.run();
 }
 

@@ -76,4 +76,12 @@ SimulationResult simulate(const dae::Dae& dae, const eval::CompiledModel& model,
                           const SimulationOptions& options, Observer& observer,
                           syntax::Diagnostics& diags);
 
+struct LoadedModel;
+
+/// The same on a model already loaded on its back end (runtime/solve/loaded_model.hpp), which
+/// is reused: a caller that runs one compiled model many times (lbrm ik) loads it, and
+/// compiles its native code, once. options.backend is not used.
+SimulationResult simulate(LoadedModel& loaded, const SimulationOptions& options, Observer& observer,
+                          syntax::Diagnostics& diags);
+
 }  // namespace lbrm::solve

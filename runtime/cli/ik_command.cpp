@@ -1,0 +1,228 @@
+// `lbrm ik FILE --target x,y,z,roll,pitch,yaw [--seed q1,...] [--method lagrange|passive]`:
+// inverse kinematics of the model's arm with the stdlib's IK models (runtime/ik), one target;
+// with --sample N the TRAC-IK benchmark protocol on a set of N targets instead.
+#include "runtime/cli/cli.hpp"
+#include "runtime/cli/commands.hpp"
+#include "runtime/cli/exit_codes.hpp"
+#include "runtime/cli/ik_report.hpp"
+#include "runtime/cli/robot_input.hpp"
+#include "runtime/ik/ik_solver.hpp"
+#include "runtime/ik/ik_targets.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+#include <ostream>
+
+namespace lbrm::cli {
+
+namespace {
+
+constexpr int exit_not_converged = 1;
+
+template <class T>
+std::optional<T> parse_value(const std::string& text) {
+    T v{};
+    const char* end = text.data() + text.size();
+    auto [ptr, ec] = std::from_chars(text.data(), end, v);
+    if (ec != std::errc() || ptr != end) return std::nullopt;
+    if constexpr (std::is_floating_point_v<T>)
+        if (!std::isfinite(v)) return std::nullopt;
+    return v;
+}
+
+/// Reads the options into settings; false with `error` set (L101).
+bool read_settings(const ParsedOptions& options, ik::IkSettings& s, std::string& error) {
+    if (auto m = options.value("method")) {
+        auto method = ik::parse_method(*m);
+        if (!method) {
+            error = fmt::format("--method: `{}` is not a method (lagrange, passive)", *m);
+            return false;
+        }
+        s.method = *method;
+    }
+    auto real = [&](const char* name, double& into, double min) {
+        if (auto text = options.value(name)) {
+            auto v = parse_value<double>(*text);
+            if (!v || *v <= min) {
+                error = fmt::format("--{}: `{}` is not a number above {}", name, *text, min);
+                return false;
+            }
+            into = *v;
+        }
+        return true;
+    };
+    auto integer = [&](const char* name, auto& into, long long min) {
+        if (auto text = options.value(name)) {
+            auto v = parse_value<long long>(*text);
+            if (!v || *v < min) {
+                error = fmt::format("--{}: `{}` is not a whole number of at least {}", name, *text, min);
+                return false;
+            }
+            into = static_cast<std::remove_reference_t<decltype(into)>>(*v);
+        }
+        return true;
+    };
+    if (!real("tolerance", s.tolerance, 0) || !real("solver-tolerance", s.solver_tolerance, 0) ||
+        !real("settle-time", s.settle_time, 0) || !integer("max-attempts", s.max_attempts, 1) ||
+        !integer("step-budget", s.step_budget, 1))
+        return false;
+    if (auto b = options.value("backend")) {
+        if (*b != "vm" && *b != "jit" && *b != "tiered") {
+            error = fmt::format("--backend: `{}` is not a back end (vm, jit, tiered)", *b);
+            return false;
+        }
+        s.backend = *b == "tiered" ? "" : *b;
+    }
+    s.modifications = options.values("modify");
+    return true;
+}
+
+int run_ik(const ParsedOptions& options, CommandContext& ctx) {
+    ModelSession session(options, ctx);
+    syntax::Diagnostics& diags = session.diagnostics();
+    auto usage = [&](const std::string& message) {
+        diags.error("L101", {}, message);
+        return session.finish_with(exit_usage);
+    };
+    ik::IkSettings settings;
+    std::string error;
+    if (!read_settings(options, settings, error)) return usage(error);
+    const bool sample = options.has("sample");
+    if (sample == options.has("target"))
+        return usage("give either --target x,y,z,roll,pitch,yaw or --sample N");
+    std::optional<ModelRobot> mr = load_robot(session, options.value("arm"));
+    if (!mr) return session.finish(false);
+    const robot::RobotDescription& robot = mr->robot;
+    for (const robot::Joint& j : robot.joints)
+        if (j.type != robot::JointType::Revolute) {
+            diags.error("L102", {}, fmt::format("unsupported: IK of prismatic joints (joint `{}`): "
+                                                "the stdlib's IK models have revolute joints only",
+                                                j.name));
+            return session.finish(false);
+        }
+    if (settings.method == ik::IkMethod::Lagrange && robot.dof() < 6) {
+        diags.error("L102", {}, fmt::format("the Lagrange method needs at least 6 joints (the arm "
+                                            "has {}): use --method passive", robot.dof()));
+        return session.finish(false);
+    }
+    Eigen::VectorXd seed = ik::mid_limits(robot);
+    if (auto text = options.value("seed")) {
+        auto q = parse_joint_vector(*text, robot.dof(), error);
+        if (!q) return usage("--seed: " + error);
+        seed = *q;
+    }
+    std::optional<Eigen::Isometry3d> target;
+    ik::TargetOptions set;
+    if (sample) {
+        if (!parse_value<int>(*options.value("sample")) || *parse_value<int>(*options.value("sample")) < 1)
+            return usage(fmt::format("--sample: `{}` is not a whole number of at least 1",
+                                     *options.value("sample")));
+        set.count = *parse_value<int>(*options.value("sample"));
+        if (auto text = options.value("random-seed")) {
+            auto v = parse_value<std::uint64_t>(*text);
+            if (!v) return usage(fmt::format("--random-seed: `{}` is not a whole number", *text));
+            set.seed = *v;
+        }
+        if (auto text = options.value("set")) {
+            auto s = ik::parse_target_set(*text);
+            if (!s) return usage(fmt::format("--set: `{}` is not a set (random, singular, unreachable)", *text));
+            set.set = *s;
+        }
+        if (auto text = options.value("elbow")) {
+            auto v = parse_value<int>(*text);
+            if (!v) return usage(fmt::format("--elbow: `{}` is not a joint number", *text));
+            set.elbow = *v;
+        }
+        if (auto text = options.value("distance")) {
+            auto v = parse_value<double>(*text);
+            if (!v || *v <= 0) return usage(fmt::format("--distance: `{}` is not a positive number", *text));
+            set.distance = *v;
+        }
+    } else {
+        auto v = parse_joint_vector(*options.value("target"), 6, error);
+        if (!v) return usage("--target x,y,z,roll,pitch,yaw: " + error);
+        target = Eigen::Isometry3d::Identity();
+        target->translation() = v->head<3>();
+        target->linear() = ik::roll_pitch_yaw((*v)[3], (*v)[4], (*v)[5]);
+    }
+    std::unique_ptr<ik::IkSolver> solver = ik::IkSolver::create(session.library(), robot, settings, diags);
+    session.mark("compile");
+    if (!solver) return session.finish(false);
+    if (!sample) {
+        ik::IkSolution s = solver->solve(*target, seed);
+        session.mark("solve");
+        print_solution(ctx.out, *solver, mr->arm, s);
+        if (options.has("linearize") && !print_chain_modes(ctx.out, *solver, *target, s, diags))
+            return session.finish(false);
+        session.finish_with(exit_ok);
+        return s.converged ? exit_ok : exit_not_converged;
+    }
+    std::optional<std::vector<ik::Target>> targets = ik::make_targets(robot, set, error);
+    if (!targets) {
+        diags.error("L103", {}, error);
+        return session.finish(false);
+    }
+    run_benchmark(ctx.out, *solver, set, *targets, ik::mid_limits(robot));
+    session.mark("benchmark");
+    return session.finish(true);
+}
+
+}  // namespace
+
+Command ik_command() {
+    Command c;
+    c.name = "ik";
+    c.summary = "inverse kinematics of a robot model with the stdlib's Lagrange or passive-chain IK";
+    c.usage = "lbrm ik FILE (--target x,y,z,roll,pitch,yaw | --sample N) [--method lagrange|passive] "
+              "[--seed q1,...] [options]";
+    c.description =
+        "Builds the IK model of FILE's arm (its description table and joint limits in\n"
+        "Lbrm.IK.LagrangeFromSeed or Lbrm.IK.PassiveChain), compiles it once and solves:\n"
+        "  --target  one flange pose in frame_a (m; rad, R = Rz(yaw) Ry(pitch) Rx(roll), as\n"
+        "            `lbrm fk` prints it), from --seed (default: the middle of the limits);\n"
+        "            prints the joint angles, the pose error left (target minus reached:\n"
+        "            position, rotation vector, frame_a) and the iterations. Exit status 0\n"
+        "            when every error component is within --tolerance and the limits hold,\n"
+        "            1 when not (the closest configuration found is printed).\n"
+        "  --sample  the TRAC-IK benchmark: N joint vectors uniform within the limits\n"
+        "            (--random-seed S), their poses solved from the mid-limit seed; prints the\n"
+        "            success rate, times, iterations and limit violations, and a last line\n"
+        "            `ik-benchmark: success=... mean_ms=... median_ms=... p95_ms=...\n"
+        "            mean_iter=... limit_violations=...`. --set singular zeroes the elbow\n"
+        "            (--elbow K, default 4); --set unreachable moves each target --distance m\n"
+        "            (1.5) from the shoulder and also prints the distance left.\n"
+        "A query that misses is retried from joint vectors drawn within the limits, up to\n"
+        "--max-attempts runs or --step-budget integration steps; the same query always gives\n"
+        "the same result. --modify changes the IK model (e.g. `--modify tau=0.02` for the\n"
+        "passive chain); --linearize prints the passive chain's modes at the solution.";
+    c.options = model_options();
+    auto help_at = c.options.end() - 1;
+    std::vector<OptionSpec> own = {
+        {"target", 0, "x,y,z,roll,pitch,yaw", false, "the flange pose wanted, in frame_a"},
+        {"seed", 0, "q1,q2,...", false, "where the solution starts (default: mid-limits)"},
+        {"method", 'm', "lagrange|passive", false, "the IK method (default lagrange)"},
+        {"sample", 0, "N", false, "benchmark on N targets instead of one"},
+        {"random-seed", 0, "S", false, "seed of the benchmark's draws (default 1)"},
+        {"set", 0, "random|singular|unreachable", false, "the benchmark's target set"},
+        {"elbow", 0, "K", false, "the joint the singular set zeroes (default 4)"},
+        {"distance", 0, "D", false, "unreachable targets' distance from the shoulder (1.5 m)"},
+        {"tolerance", 0, "E", false, "on each pose-error component (default 1e-5)"},
+        {"max-attempts", 0, "K", false, "runs per query: the seed, then restarts (default 50)"},
+        {"step-budget", 0, "K", false, "integration steps per query (default 20000)"},
+        {"solver-tolerance", 0, "E", false, "the simulator's relative tolerance (1e-8 lagrange, 1e-4 passive)"},
+        {"settle-time", 0, "T", false, "passive chain: how long it runs per attempt (1 s)"},
+        {"backend", 0, "vm|jit|tiered", false, "what runs the IK model's programs (default vm)"},
+        {"modify", 0, "MOD", true, "a modification of the IK model, `name = value`"},
+        {"linearize", 0, "", false, "passive: print the chain's eigenvalues at the solution"},
+        arm_option(),
+    };
+    c.options.insert(help_at, own.begin(), own.end());
+    c.min_positional = 1;
+    c.max_positional = 1;
+    c.run = run_ik;
+    return c;
+}
+
+}  // namespace lbrm::cli
