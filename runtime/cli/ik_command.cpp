@@ -1,6 +1,7 @@
 // `lbrm ik FILE --target x,y,z,roll,pitch,yaw [--seed q1,...] [--method lagrange|passive]`:
 // inverse kinematics of the model's arm with the stdlib's IK models (runtime/ik), one target;
 // with --sample N the TRAC-IK benchmark protocol on a set of N targets instead.
+#include "runtime/cli/atomic_file.hpp"
 #include "runtime/cli/cli.hpp"
 #include "runtime/cli/commands.hpp"
 #include "runtime/cli/exit_codes.hpp"
@@ -164,6 +165,20 @@ int run_ik(const ParsedOptions& options, CommandContext& ctx) {
         diags.error("L103", {}, error);
         return session.finish(false);
     }
+    if (auto path = options.value("dump-results")) {
+        // computed results are kept: the file grows as the targets are solved, under a
+        // temporary name that becomes `path` when the run is complete
+        std::string problem = write_file_atomically(*path, [&](std::ostream& file) {
+            file << result_file_header;
+            run_benchmark(ctx.out, *solver, set, *targets, ik::mid_limits(robot), &file);
+        });
+        session.mark("benchmark");
+        if (!problem.empty()) {
+            diags.error("L040", {}, problem);
+            return session.finish_with(exit_io);
+        }
+        return session.finish(true);
+    }
     run_benchmark(ctx.out, *solver, set, *targets, ik::mid_limits(robot));
     session.mark("benchmark");
     return session.finish(true);
@@ -216,6 +231,7 @@ Command ik_command() {
         {"backend", 0, "vm|jit|tiered", false, "what runs the IK model's programs (default vm)"},
         {"modify", 0, "MOD", true, "a modification of the IK model, `name = value`"},
         {"linearize", 0, "", false, "passive: print the chain's eigenvalues at the solution"},
+        {"dump-results", 0, "FILE", false, "benchmark: every target and its solution, one a line"},
         arm_option(),
     };
     c.options.insert(help_at, own.begin(), own.end());

@@ -81,8 +81,20 @@ bool print_chain_modes(std::ostream& out, ik::IkSolver& solver, const Eigen::Iso
     return true;
 }
 
+void write_result_line(std::ostream& out, const ik::Target& t, const ik::IkSolution& s) {
+    std::string line = values(t.q);
+    line += fmt::format(" {} ", values(t.pose.translation()));
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) line += fmt::format("{:.17g} ", t.pose.linear()(r, c));
+    line += fmt::format("{} {} {} {} {} {} {}\n", values(s.q), s.converged ? 1 : 0,
+                        s.within_limits ? 1 : 0, values(s.error), s.steps, s.newton_iterations,
+                        s.attempts);
+    out << line;
+}
+
 void run_benchmark(std::ostream& out, ik::IkSolver& solver, const ik::TargetOptions& set,
-                   const std::vector<ik::Target>& targets, const Eigen::VectorXd& seed) {
+                   const std::vector<ik::Target>& targets, const Eigen::VectorXd& seed,
+                   std::ostream* each) {
     const auto& robot = solver.robot();
     std::vector<double> ms, steps;
     std::int64_t successes = 0, violations = 0, newton = 0, attempts = 0;
@@ -90,6 +102,7 @@ void run_benchmark(std::ostream& out, ik::IkSolver& solver, const ik::TargetOpti
     const double reach = ik::reach_from_shoulder(robot);
     for (const ik::Target& t : targets) {
         ik::IkSolution s = solver.solve(t.pose, seed);
+        if (each) write_result_line(*each, t, s);
         ms.push_back(s.seconds * 1e3);
         steps.push_back(static_cast<double>(s.steps));
         newton += s.newton_iterations;
