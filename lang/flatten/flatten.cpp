@@ -225,6 +225,23 @@ void Flattener::fill_variable(std::int32_t first) {
         if (!s) return out;
         auto shape = expr::array_shape(*s);
         if (shape.empty()) {
+            // an array-valued expression that is not an array literal (a function call):
+            // each element gets its element of the value
+            syntax::Diagnostics quiet(lib.sources());
+            auto t = expr::type_of(*s, type_ctx, quiet);
+            if (t && !t->dims.empty() && t->dims == node->dims) {
+                std::vector<std::int64_t> at(node->dims.size(), 1);
+                for (std::int64_t k = 0; k < n; ++k) {
+                    std::vector<flat::ExprPtr> subscripts;
+                    for (std::int64_t i : at) subscripts.push_back(expr::integer(i, span));
+                    out.push_back(expr::index(s, std::move(subscripts), span));
+                    for (std::size_t d = at.size(); d-- > 0;) {  // row-major: last fastest
+                        if (++at[d] <= node->dims[d]) break;
+                        at[d] = 1;
+                    }
+                }
+                return out;
+            }
             out.assign(static_cast<std::size_t>(n), s);
             return out;
         }
