@@ -23,11 +23,16 @@ void print_linearization(std::ostream& out, const solve::Linearization& lin) {
     out << fmt::format("linearized at t = {}: {} states, dx/dt = A x\n", lin.time, n);
     out << "eigenvalues (1/s), slowest first, with the time constant -1/Re and the states of each"
            " mode (eigenvector components of magnitude 0.05 or more, largest = 1):\n";
+    // eigenvalues this small against the largest are zero to the differences' rounding
+    double largest = 0;
+    for (Eigen::Index k = 0; k < n; ++k) largest = std::max(largest, std::abs(lin.eigenvalues[k]));
+    const double zero = 1e-6 * largest;
     for (Eigen::Index k = 0; k < n; ++k) {
         std::complex<double> z = lin.eigenvalues[k];
-        std::string tau = z.real() < 0 ? fmt::format("tau = {:.4g} s", -1 / z.real())
-                          : z.real() == 0 ? "neutral"
-                                          : "unstable";
+        std::string tau = std::abs(z) <= zero ? "neutral (zero to rounding)"
+                          : z.real() < 0      ? fmt::format("tau = {:.4g} s", -1 / z.real())
+                          : z.real() == 0     ? "undamped"
+                                              : "unstable";
         out << fmt::format("  {:3}  {:>24}  {}\n", k + 1, complex_text(z), tau);
         std::vector<std::pair<double, Eigen::Index>> parts;
         for (Eigen::Index i = 0; i < n; ++i)
