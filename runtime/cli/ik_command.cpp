@@ -226,7 +226,7 @@ Command ik_command() {
         {"tolerance", 0, "E", false, "on each pose-error component (default 1e-5)"},
         {"max-attempts", 0, "K", false, "runs per query: the seed, then restarts (default 50)"},
         {"step-budget", 0, "K", false, "integration steps per query (default 20000)"},
-        {"solver-tolerance", 0, "E", false, "the simulator's relative tolerance (1e-8 lagrange, 1e-4 passive)"},
+        {"solver-tolerance", 0, "E", false, "the simulator's relative tolerance (1e-5 lagrange, 1e-4 passive)"},
         {"settle-time", 0, "T", false, "passive chain: how long it runs per attempt (1 s)"},
         {"backend", 0, "vm|jit|tiered", false, "what runs the IK model's programs (default vm)"},
         {"modify", 0, "MOD", true, "a modification of the IK model, `name = value`"},

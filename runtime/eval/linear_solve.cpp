@@ -13,8 +13,13 @@ void solve_linear_system(const LinearSystem& s, double* frame, std::int32_t erro
     const std::int32_t n = s.n;
     double* a = frame + s.matrix;
     double* b = frame + s.rhs;
+    // the largest magnitude (a NaN entry makes it NaN: singular below); written out, since
+    // std::fmax is a library call on every element
     double scale = 0;
-    for (std::int32_t k = 0; k < n * n; ++k) scale = std::fmax(scale, std::fabs(a[k]));
+    for (std::int32_t k = 0; k < n * n; ++k) {
+        const double v = std::fabs(a[k]);
+        if (!(v <= scale)) scale = v;
+    }
     const double tiny = static_cast<double>(n) * DBL_EPSILON * scale;
     auto singular = [&] {
         frame[error_slot] = static_cast<double>(s.block) + 1;

@@ -42,6 +42,8 @@ private:
     bool rows_ = false;
 };
 
+constexpr int kNewtonIterations = 15;
+
 /// One draw in [0, 1) from the top 53 bits (portable, unlike std::uniform_real_distribution).
 double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
@@ -127,7 +129,7 @@ void IkSolver::set_query(const Eigen::Isometry3d& target, const Eigen::VectorXd&
 
 double IkSolver::solver_tolerance() const {
     if (settings_.solver_tolerance > 0) return settings_.solver_tolerance;
-    return settings_.method == IkMethod::Lagrange ? 1e-8 : 1e-4;
+    return settings_.method == IkMethod::Lagrange ? 1e-5 : 1e-4;
 }
 
 bool IkSolver::integrate(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed,
@@ -167,6 +169,9 @@ bool IkSolver::newton(const Eigen::Isometry3d& target, const Eigen::VectorXd& se
     syntax::Diagnostics quiet(sources_);
     std::string message;
     const std::int64_t before = loaded_->init_newton_iterations;
+    // from a good start Newton converges in a few iterations; one that does not is better
+    // restarted than pursued
+    loaded_->init_newton_limit = kNewtonIterations;
     const bool ok = solve::initialize(*loaded_, 1.0, solver_tolerance(), quiet, message);
     out.newton_iterations += loaded_->init_newton_iterations - before;
     if (!ok) {

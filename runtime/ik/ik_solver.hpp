@@ -34,8 +34,8 @@ struct IkSettings {
     double tolerance = 1e-5;          ///< on each pose-error component (m, rad)
     int max_attempts = 50;            ///< the seed, then restarts
     std::int64_t step_budget = 20000; ///< integration steps over all attempts of one query
-    /// the simulator's relative tolerance; 0: the method's own (lagrange 1e-8, which tracks the
-    /// homotopy more reliably; passive 1e-4, wide: only the steady state counts)
+    /// the simulator's relative tolerance; 0: the method's own (lagrange 1e-5: the homotopy's
+    /// end is polished by Newton; passive 1e-4, wide: only the steady state counts)
     double solver_tolerance = 0;
     double settle_time = 1;           ///< passive: how long the chain runs (s)
     std::string backend = "vm";       ///< the simulator's back end for the programs

@@ -44,7 +44,7 @@ struct StepNewton {
             scale(k) = std::max({std::abs(z(k)), sym.nominal ? std::abs(*sym.nominal) : 0.0, 1.0});
         }
         bool ok = residuals(z, r);
-        for (int iteration = 0; ok && iteration < 50; ++iteration) {
+        for (int iteration = 0; ok && iteration < m.init_newton_limit; ++iteration) {
             ++m.init_newton_iterations;
             for (Eigen::Index j = 0; j < n; ++j) {
                 const double h = 1e-7 * std::max(std::abs(z(j)), scale(j) * 1e-3);

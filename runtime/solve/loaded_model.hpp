@@ -34,6 +34,9 @@ struct LoadedModel {
     /// Newton iterations of the initializations run on this model (statistics for callers
     /// that initialize it many times, like lbrm ik)
     std::int64_t init_newton_iterations = 0;
+    /// Newton iterations an initialization block may take (a caller that can restart
+    /// elsewhere gives up sooner)
+    int init_newton_limit = 50;
 
 private:
     struct Upgrade {
