@@ -1,19 +1,35 @@
 #!/usr/bin/env python3
-"""The KDL side of issue 6's IK benchmark: ik_peer (KDL's NR_JL and LMA) on the random, singular
+"""Issue 6's IK benchmark: lbrm's own IK (`lbrm ik MODEL --sample N`, the Lagrange and the
+passive-chain methods) beside its KDL peer ik_peer (KDL's NR_JL and LMA) on the random, singular
 and unreachable target sets of the KUKA iiwa 14 and the Franka Panda (../shared/robots), with
-the published TRAC-IK table beside it.
+the published TRAC-IK table beside it. lbrm runs where the robot has an lbr model (LBRM_MODELS:
+the iiwa; the Panda is KDL's only) and only with --lbrm.
 
 The chain files are written from the URDFs by tests/robot/urdf_chain.py (limits included).
 Solvers run: nr_jl (TRAC-IK's loop of KDL, no restarts), nr_jl_rr (TRAC-IK's KDL-RR rule:
 restart when stuck), nr_jl_rr100 (the same, also restarting after 100 steps) and lma.
 
---smoke (the ctest bench.ik_peer_smoke) checks the harness, not the time: 20 iiwa targets per
-set; each run ends with one parsable `ik-benchmark:` line, success reaches a floor measured with
-a margin, a second run gives the same figures, and on the unreachable set no solver ends closer
-to a target than the lower bound allows.
+lbrm runs: lagrange, passive and, on the unreachable set, passive with `--modify L=0.1`
+(rotation weighed less, so the chain goes for the closest position), all with --backend
+(default jit). Every lbrm run writes --dump-results; its target columns must equal the peer's
+--dump-targets for the same robot, set and seed to 1e-12, and its solutions are checked with
+forward kinematics of the URDF chain (ik_lbrm.py); a mismatch is a failure (exit status 1,
+after the tables). The tables: every solver's figures, lbrm's ratios to each KDL solver
+(success, mean time, mean_iter: lbrm's integration steps against KDL's Newton or LMA
+iterations), and on the unreachable set the distance left against the lower bound
+|target - shoulder| - reach and against KDL LMA's.
 
-Usage: ik_bench.py --peer PATH [--robots DIR] [--workdir DIR] [--smoke]
-                   [--random N] [--others N] [--seed S]
+--smoke checks the harness and the results, not the time, on 20 iiwa targets per set. Without
+--lbrm (the ctest bench.ik_peer_smoke), KDL's: each run ends with one parsable `ik-benchmark:`
+line, success reaches a floor measured with a margin, a second run gives the same figures, and
+on the unreachable set no solver ends closer to a target than the lower bound allows. With
+--lbrm (bench.ik_smoke), lbrm's with --backend vm (no JIT compile time): the targets are the
+peer's, the results agree with the URDF's kinematics, success floors, a second run writes a
+bit-identical results file, mean_iter under a generous bound, on the unreachable set no result
+closer to its target than the lower bound and the passive chain with L = 0.1 within 10 % of it.
+
+Usage: ik_bench.py --peer PATH [--lbrm PATH] [--backend vm|jit|tiered] [--robots DIR]
+                   [--workdir DIR] [--smoke] [--random N] [--others N] [--seed S]
 """
 import argparse
 import os
@@ -24,6 +40,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "robot"))
 import urdf_chain  # noqa: E402  (tests/robot)
+import ik_lbrm  # noqa: E402  (beside this file)
 
 ROBOTS = {  # name: (URDF, tip, sets)
     "iiwa14": ("lbr_iiwa_14_r820.urdf", "tool0", ("random", "singular", "unreachable")),
@@ -48,6 +65,30 @@ SMOKE_FLOORS = {("random", "nr_jl"): 25.0, ("random", "nr_jl_rr"): 80.0,
                 ("singular", "nr_jl"): 25.0, ("singular", "nr_jl_rr"): 55.0,
                 ("singular", "nr_jl_rr100"): 85.0, ("singular", "lma"): 75.0}
 
+# lbrm's own IK: the robots with an lbr model, and the runs (name: lbrm ik arguments, sets).
+LBRM_MODELS = {"iiwa14": os.path.join(HERE, "..", "..", "examples", "robots", "iiwa14.lbr")}
+ALL_SETS = ("random", "singular", "unreachable")
+LBRM_RUNS = {
+    "lagrange": (["--method", "lagrange"], ALL_SETS),
+    "passive": (["--method", "passive"], ALL_SETS),
+    "passive_L0.1": (["--method", "passive", "--modify", "L=0.1"], ("unreachable",)),
+}
+LBRM_TOLERANCE = 1e-5  # lbrm ik's default --tolerance, the peer's eps
+LBRM_STEP_BUDGET, LBRM_MAX_ATTEMPTS = 20000, 50  # lbrm ik's defaults, per query
+# lbrm smoke (--backend vm, seed 1), measured 2026-12-25 at b0b1583: 20 targets per set, 8 for
+# the Lagrange on the unreachable set (each of those spends its whole budget, ~0.8 s a target
+# on the vm). Success (random: lagrange 20/20, passive 19; singular: 20, 18) lowered by about 2
+# targets; mean_iter (integration steps; random 296, 206; singular 1798, 302) bounded at 3x or
+# more, and on the unreachable set by the step budget (measured 20000, 9943, 9477).
+LBRM_SMOKE_COUNT = {("unreachable", "lagrange"): 8}
+LBRM_SMOKE_FLOORS = {("random", "lagrange"): 90.0, ("singular", "lagrange"): 90.0,
+                     ("random", "passive"): 85.0, ("singular", "passive"): 80.0}
+LBRM_SMOKE_MAX_ITER = {("random", "lagrange"): 1500, ("singular", "lagrange"): 6000,
+                       ("random", "passive"): 1000, ("singular", "passive"): 1000}
+# the passive chain with L = 0.1 on the unreachable set: mean distance left within this factor
+# of the lower bound (measured 1.081)
+LBRM_SMOKE_LEFT_RATIO = 1.10
+
 LINE = re.compile(r"^ik-benchmark: success=(?P<success>[0-9.]+) mean_ms=(?P<mean_ms>[0-9.]+) "
                   r"median_ms=(?P<median_ms>[0-9.]+) p95_ms=(?P<p95_ms>[0-9.]+) "
                   r"mean_iter=(?P<mean_iter>[0-9.]+) limit_violations=(?P<limit_violations>\d+)$")
@@ -68,11 +109,13 @@ def write_chain(robots, workdir, name):
     return path
 
 
-def run(peer, chain, set_name, solver, samples, seed):
+def run(peer, chain, set_name, solver, samples, seed, dump_targets=None):
     """ik_peer's figures as a dict, from its output's last line (which must be the only
     `ik-benchmark:` line)."""
     command = [peer, chain, "--set", set_name, "--samples", str(samples),
                "--random-seed", str(seed)] + SOLVERS[solver]
+    if dump_targets:
+        command += ["--dump-targets", dump_targets]
     done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode != 0:
         raise BenchError(f"{' '.join(command)}: exit {done.returncode}\n{done.stderr}")
@@ -90,6 +133,101 @@ def run(peer, chain, set_name, solver, samples, seed):
         figures.update({k: float(v) for k, v in left.groupdict().items()})
     figures["text"] = done.stdout
     return figures
+
+
+def lbrm_case(lbrm, robot, chain, set_name, variant, count, seed, backend, workdir, peer_dump,
+              tag=""):
+    """One lbrm ik benchmark run: (figures, failures, notes). Its results file is read and
+    checked (ik_lbrm.py): the targets against the peer's dump, the solutions against the URDF's
+    kinematics, the summary line against the rows, and on the unreachable set every distance
+    left against the lower bound."""
+    arguments, _ = LBRM_RUNS[variant]
+    dump = ik_lbrm.dump_path(workdir, robot, set_name, variant, tag)
+    f = ik_lbrm.run(lbrm, LBRM_MODELS[robot], set_name, arguments, count, seed, backend, dump)
+    n = urdf_chain.dof(chain)
+    rows = ik_lbrm.read_results(dump, n)
+    failures = ik_lbrm.compare_targets(peer_dump, rows, n)
+    limits = ik_lbrm.limits_of(chain)
+    problems, notes = ik_lbrm.check_rows(chain, rows, LBRM_TOLERANCE, limits,
+                                         [0.5 * (lo + hi) for lo, hi in limits])
+    failures += problems
+    if len(rows) != count:
+        failures.append(f"{len(rows)} result lines for {count} targets")
+    converged = sum(r["converged"] for r in rows)
+    if rows and abs(100.0 * converged / len(rows) - f["success"]) > 0.006:
+        failures.append(f"success {f['success']} % printed, {converged} of {len(rows)} converged "
+                        f"in the results file")
+    if sum(not r["within"] for r in rows) != f["limit_violations"]:
+        failures.append(f"{int(f['limit_violations'])} limit violations printed, "
+                        f"{sum(not r['within'] for r in rows)} in the results file")
+    over = [i + 1 for i, r in enumerate(rows)
+            if r["steps"] > LBRM_STEP_BUDGET or not 1 <= r["attempts"] <= LBRM_MAX_ATTEMPTS]
+    if over:
+        failures.append(f"targets {over[:10]} spent more than the budget of {LBRM_STEP_BUDGET} "
+                        f"steps or {LBRM_MAX_ATTEMPTS} attempts")
+    f["dump"] = dump
+    f["newton"] = sum(r["newton"] for r in rows) / max(len(rows), 1)
+    f["attempts"] = sum(r["attempts"] for r in rows) / max(len(rows), 1)
+    if set_name == "unreachable":
+        bounds = [ik_lbrm.shoulder_bound(chain, r["q"], r["target"][:3]) for r in rows]
+        left = ik_lbrm.distances(rows)
+        f["bound_exact"] = sum(bounds) / len(bounds)
+        f["left_rows"] = sum(left) / len(left)
+        if converged:
+            failures.append(f"{converged} unreachable targets converged")
+        closer = [i + 1 for i, (d, b) in enumerate(zip(left, bounds)) if d < b - 1e-9]
+        if closer:
+            failures.append(f"targets {closer[:10]} left closer than the lower bound allows")
+        if abs(f["left_rows"] - f["left"]) > 1e-4:
+            failures.append(f"distance left {f['left']} m printed, {f['left_rows']} m from the "
+                            f"results file")
+    if len(notes) > 1:
+        notes = [f"{len(notes)} targets like this one: {notes[0]}"]
+    label = f"lbrm {robot} {set_name} {variant}: "
+    return f, [label + x for x in failures], [label + x for x in notes]
+
+
+def lbrm_smoke(lbrm, peer, chain_path, chain, workdir):
+    """The ctest bench.ik_smoke (module docstring), on the vm back end."""
+    failures, notes = [], []
+    for set_name in ALL_SETS:
+        for variant, (_, sets) in LBRM_RUNS.items():
+            if set_name not in sets:
+                continue
+            count = LBRM_SMOKE_COUNT.get((set_name, variant), 20)
+            peer_dump = os.path.join(workdir, f"peer-iiwa14-{set_name}-{count}.txt")
+            run(peer, chain_path, set_name, "lma", count, 1, dump_targets=peer_dump)
+            first, fails, note = lbrm_case(lbrm, "iiwa14", chain, set_name, variant, count, 1,
+                                           "vm", workdir, peer_dump)
+            again, fails2, _ = lbrm_case(lbrm, "iiwa14", chain, set_name, variant, count, 1, "vm",
+                                         workdir, peer_dump, tag="-again")
+            failures += fails + [x for x in fails2 if x not in fails]
+            notes += note
+            left = (f" left {first['left']:.4f} m (bound {first['bound']:.4f} m printed, "
+                    f"{first['bound_exact']:.4f} m exact)" if set_name == "unreachable" else "")
+            print(f"{set_name:12} {variant:13} {count:3} targets: success "
+                  f"{first['success']:6.2f} % mean_iter {first['mean_iter']:7.1f} newton "
+                  f"{first['newton']:7.1f} violations {int(first['limit_violations'])}{left}")
+            where = f"lbrm iiwa14 {set_name} {variant}: "
+            if not ik_lbrm.same_file(first["dump"], again["dump"]):
+                failures.append(where + f"a second run wrote a different results file "
+                                f"({first['dump']}, {again['dump']})")
+            floor = LBRM_SMOKE_FLOORS.get((set_name, variant))
+            if floor is not None and first["success"] < floor:
+                failures.append(where + f"success {first['success']} % below the floor {floor} %")
+            bound = LBRM_SMOKE_MAX_ITER.get((set_name, variant), LBRM_STEP_BUDGET)
+            if not first["mean_iter"] <= bound:
+                failures.append(where + f"mean_iter {first['mean_iter']} above {bound}")
+            if variant == "passive_L0.1":
+                ratio = first["left"] / first["bound_exact"]
+                if not ratio <= LBRM_SMOKE_LEFT_RATIO:
+                    failures.append(where + f"{first['left']} m left, {ratio:.3f} times the lower "
+                                    f"bound (at most {LBRM_SMOKE_LEFT_RATIO})")
+    for n in notes:
+        print("NOTE:", n)
+    for f in failures:
+        print("FAIL:", f)
+    return 1 if failures else 0
 
 
 def smoke(peer, chain):
@@ -125,34 +263,94 @@ def smoke(peer, chain):
     return 1 if failures else 0
 
 
-def full(peer, robots, workdir, random_count, other_count, seed):
-    rows = []
+def ratio(a, b, digits=2):
+    return f"{a / b:.{digits}f}" if b else "-"
+
+
+def full(peer, robots, workdir, random_count, other_count, seed, lbrm, backend):
+    rows, failures, notes = [], [], []
     for name in ROBOTS:
-        chain = write_chain(robots, workdir, name)
+        chain_path = write_chain(robots, workdir, name)
+        chain = urdf_chain.read_chain(os.path.join(robots, ROBOTS[name][0]), tip=ROBOTS[name][1])
         for set_name in ROBOTS[name][2]:
             count = random_count if set_name == "random" else other_count
+            peer_dump = os.path.join(workdir, f"peer-{name}-{set_name}-{count}.txt")
             for solver in SOLVERS:
-                figures = run(peer, chain, set_name, solver, count, seed)
+                figures = run(peer, chain_path, set_name, solver, count, seed,
+                              dump_targets=peer_dump if solver == "nr_jl" else None)
                 sys.stdout.write(figures["text"])
                 rows.append((name, set_name, count, solver, figures))
+            if not lbrm or name not in LBRM_MODELS:
+                continue
+            for variant, (_, sets) in LBRM_RUNS.items():
+                if set_name not in sets:
+                    continue
+                figures, fails, note = lbrm_case(lbrm, name, chain, set_name, variant, count,
+                                                 seed, backend, workdir, peer_dump)
+                sys.stdout.write(figures["text"])
+                failures += fails
+                notes += note
+                rows.append((name, set_name, count, "lbrm " + variant, figures))
     print("\n| robot | set | targets | solver | success % | mean ms | median ms | p95 ms | "
           "mean iter | limit viol. | left m (best, bound m) |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name, set_name, count, solver, f in rows:
-        left = (f"{f['left']:.3f} ({f['best']:.3f}, {f['bound']:.3f})" if "left" in f
-                else "")
+        if "best" in f:
+            left = f"{f['left']:.3f} ({f['best']:.3f}, {f['bound']:.3f})"
+        elif "left" in f:
+            left = f"{f['left']:.3f} (-, {f['bound']:.3f})"
+        else:
+            left = ""
+        iterations = (f"{f['mean_iter']:.1f} ({f['newton']:.0f} Newton)" if "newton" in f
+                      else f"{f['mean_iter']:.1f}")
         print(f"| {name} | {set_name} | {count} | {solver} | {f['success']:.2f} | "
               f"{f['mean_ms']:.3f} | {f['median_ms']:.3f} | {f['p95_ms']:.3f} | "
-              f"{f['mean_iter']:.1f} | {int(f['limit_violations'])} | {left} |")
+              f"{iterations} | {int(f['limit_violations'])} | {left} |")
+    lbrm_rows = [r for r in rows if r[3].startswith("lbrm ")]
+    if lbrm_rows:
+        print(f"\nlbrm (--backend {backend}) / KDL, per KDL solver: success ratio / mean time "
+              "ratio / mean_iter ratio (lbrm's integration steps against KDL's iterations):")
+        print("\n| robot | set | lbrm | " + " | ".join(SOLVERS) + " |")
+        print("|---|---|---|" + "---|" * len(SOLVERS))
+        for name, set_name, _, solver, f in lbrm_rows:
+            cells = []
+            for kdl in SOLVERS:
+                k = next(r[4] for r in rows if r[:2] == (name, set_name) and r[3] == kdl)
+                cells.append(f"{ratio(f['success'], k['success'])} / "
+                             f"{ratio(f['mean_ms'], k['mean_ms'], 1)} / "
+                             f"{ratio(f['mean_iter'], k['mean_iter'])}")
+            print(f"| {name} | {set_name} | {solver[5:]} | " + " | ".join(cells) + " |")
+        unreachable = [r for r in lbrm_rows if r[1] == "unreachable"]
+        if unreachable:
+            print("\nunreachable set, mean distance left (m) against the lower bound "
+                  "|target - shoulder| - reach and against KDL LMA's:")
+            print("(the bound as lbrm prints it, at the drawn q's shoulder; in brackets over every "
+                  "shoulder position, ik_lbrm.shoulder_bound)")
+            print("\n| robot | lbrm | left | lower bound | left / bound | KDL LMA left | "
+                  "left / LMA's | best found (KDL) |")
+            print("|---|---|---|---|---|---|---|---|")
+            for name, _, _, solver, f in unreachable:
+                k = next(r[4] for r in rows if r[:2] == (name, "unreachable") and r[3] == "lma")
+                print(f"| {name} | {solver[5:]} | {f['left']:.4f} | {f['bound']:.4f} "
+                      f"({f['bound_exact']:.4f}) | "
+                      f"{ratio(f['left'], f['bound'], 3)} | {k['left']:.4f} | "
+                      f"{ratio(f['left'], k['left'], 3)} | {k['best']:.4f} |")
     print("\npublished (TRAC-IK v1.4.6, 10,000 random targets, 5 ms wall time per query):")
     for name, table in PUBLISHED.items():
         print(f"  {name}: " + ", ".join(f"{k} {v:.2f} %" for k, v in table.items()))
-    return 0
+    for n in notes:
+        print("NOTE:", n)
+    for f in failures:
+        print("FAIL:", f)
+    return 1 if failures else 0
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--peer", required=True, help="the ik_peer executable")
+    ap.add_argument("--lbrm", help="the lbrm executable: also run lbrm's own IK")
+    ap.add_argument("--backend", default="jit", choices=("vm", "jit", "tiered"),
+                    help="lbrm ik's back end in the full run (the smoke uses vm)")
     ap.add_argument("--robots", default=os.path.join(HERE, "..", "..", "..", "shared", "robots"))
     ap.add_argument("--workdir", default=".")
     ap.add_argument("--smoke", action="store_true")
@@ -162,10 +360,17 @@ def main():
     args = ap.parse_args()
     os.makedirs(args.workdir, exist_ok=True)
     try:
+        if args.smoke and args.lbrm:
+            urdf, tip, _ = ROBOTS["iiwa14"]
+            chain_path = write_chain(args.robots, args.workdir, "iiwa14")
+            return lbrm_smoke(args.lbrm, args.peer, chain_path,
+                              urdf_chain.read_chain(os.path.join(args.robots, urdf), tip=tip),
+                              args.workdir)
         if args.smoke:
             return smoke(args.peer, write_chain(args.robots, args.workdir, "iiwa14"))
-        return full(args.peer, args.robots, args.workdir, args.random, args.others, args.seed)
-    except (BenchError, urdf_chain.ChainError, OSError) as e:
+        return full(args.peer, args.robots, args.workdir, args.random, args.others, args.seed,
+                    args.lbrm, args.backend)
+    except (BenchError, ik_lbrm.LbrmError, urdf_chain.ChainError, OSError) as e:
         print(f"ik_bench.py: error: {e}", file=sys.stderr)
         return 1
 
