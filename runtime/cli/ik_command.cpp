@@ -6,6 +6,7 @@
 #include "runtime/cli/commands.hpp"
 #include "runtime/cli/exit_codes.hpp"
 #include "runtime/cli/ik_report.hpp"
+#include "runtime/cli/ik_trajectory.hpp"
 #include "runtime/cli/robot_input.hpp"
 #include "runtime/ik/ik_solver.hpp"
 #include "runtime/ik/ik_targets.hpp"
@@ -90,9 +91,23 @@ int run_ik(const ParsedOptions& options, CommandContext& ctx) {
     ik::IkSettings settings;
     std::string error;
     if (!read_settings(options, settings, error)) return usage(error);
-    const bool sample = options.has("sample");
-    if (sample == options.has("target"))
-        return usage("give either --target x,y,z,roll,pitch,yaw or --sample N");
+    const bool sample = options.has("sample"), trajectory = options.has("trajectory");
+    if (int(sample) + int(trajectory) + int(options.has("target")) != 1)
+        return usage("give one of --target x,y,z,roll,pitch,yaw, --sample N and --trajectory FILE");
+    double period = 0.001;
+    if (auto text = options.value("sample-period")) {
+        auto v = parse_value<double>(*text);
+        if (!trajectory || !v || *v <= 0)
+            return usage(fmt::format("--sample-period: `{}` {}", *text,
+                                     trajectory ? "is not a positive number of seconds"
+                                                : "goes with --trajectory"));
+        period = *v;
+    }
+    std::optional<PoseCommand> command;
+    if (trajectory) {
+        command = read_pose_command(*options.value("trajectory"), error);
+        if (!command) return usage("--trajectory: " + error);
+    }
     std::optional<ModelRobot> mr = load_robot(session, options.value("arm"));
     if (!mr) return session.finish(false);
     const robot::RobotDescription& robot = mr->robot;
@@ -141,16 +156,49 @@ int run_ik(const ParsedOptions& options, CommandContext& ctx) {
             if (!v || *v <= 0) return usage(fmt::format("--distance: `{}` is not a positive number", *text));
             set.distance = *v;
         }
-    } else {
+    } else if (!trajectory) {
         auto v = parse_joint_vector(*options.value("target"), 6, error);
         if (!v) return usage("--target x,y,z,roll,pitch,yaw: " + error);
         target = Eigen::Isometry3d::Identity();
         target->translation() = v->head<3>();
         target->linear() = ik::roll_pitch_yaw((*v)[3], (*v)[4], (*v)[5]);
     }
+    if (trajectory && settings.method == ik::IkMethod::Lagrange) {
+        // the posture criterion, about the start (the seed), keeps the tracking arm from
+        // drifting along its self-motion from sample to sample
+        double weight = 1e-2;
+        if (auto text = options.value("posture-weight")) {
+            auto v = parse_value<double>(*text);
+            if (!v || *v < 0) return usage(fmt::format("--posture-weight: `{}` is not a number >= 0", *text));
+            weight = *v;
+        }
+        std::string q;
+        for (Eigen::Index j = 0; j < seed.size(); ++j) q += fmt::format("{}{}", j ? ", " : "", seed[j]);
+        settings.modifications.insert(settings.modifications.begin(),
+                                      {fmt::format("q_posture = {{{}}}", q),
+                                       fmt::format("P_posture = {} * identity({})", weight, seed.size())});
+    } else if (options.has("posture-weight")) {
+        return usage("--posture-weight goes with --trajectory and the Lagrange method");
+    }
     std::unique_ptr<ik::IkSolver> solver = ik::IkSolver::create(session.library(), robot, settings, diags);
     session.mark("compile");
     if (!solver) return session.finish(false);
+    if (trajectory) {
+        std::string problem;
+        if (auto path = options.value("output")) {
+            problem = write_file_atomically(*path, [&](std::ostream& file) {
+                run_trajectory(ctx.out, *solver, *command, period, seed, &file);
+            });
+        } else {
+            run_trajectory(ctx.out, *solver, *command, period, seed, nullptr);
+        }
+        session.mark("trajectory");
+        if (!problem.empty()) {
+            diags.error("L040", {}, problem);
+            return session.finish_with(exit_io);
+        }
+        return session.finish(true);
+    }
     if (!sample) {
         ik::IkSolution s = solver->solve(*target, seed);
         session.mark("solve");
@@ -190,7 +238,8 @@ Command ik_command() {
     Command c;
     c.name = "ik";
     c.summary = "inverse kinematics of a robot model with the stdlib's Lagrange or passive-chain IK";
-    c.usage = "lbrm ik FILE (--target x,y,z,roll,pitch,yaw | --sample N) [--method lagrange|passive] "
+    c.usage = "lbrm ik FILE (--target x,y,z,roll,pitch,yaw | --sample N | --trajectory FILE) "
+              "[--method lagrange|passive] "
               "[--seed q1,...] [options]";
     c.description =
         "Builds the IK model of FILE's arm (its description table and joint limits in\n"
@@ -208,6 +257,10 @@ Command ik_command() {
         "            mean_iter=... limit_violations=...`. --set singular zeroes the elbow\n"
         "            (--elbow K, default 4); --set unreachable moves each target --distance m\n"
         "            (1.5) from the shoulder and also prints the distance left.\n"
+        "  --trajectory  a pose command (CSV rows t,x,y,z,roll,pitch,yaw) sampled every\n"
+        "            --sample-period (1 ms), each sample solved from the last solution as a\n"
+        "            controller does; prints the IK time per sample and a last line\n"
+        "            `ik-online: samples=... mean_us=...`; -o FILE writes the joint angles.\n"
         "A query that misses is retried from joint vectors drawn within the limits, up to\n"
         "--max-attempts runs or --step-budget integration steps; the same query always gives\n"
         "the same result. --modify changes the IK model (e.g. `--modify tau=0.02` for the\n"
@@ -232,6 +285,10 @@ Command ik_command() {
         {"modify", 0, "MOD", true, "a modification of the IK model, `name = value`"},
         {"linearize", 0, "", false, "passive: print the chain's eigenvalues at the solution"},
         {"dump-results", 0, "FILE", false, "benchmark: every target and its solution, one a line"},
+        {"trajectory", 0, "FILE", false, "solve a pose command (CSV t,x,y,z,roll,pitch,yaw) online"},
+        {"sample-period", 0, "T", false, "trajectory: the sampling period (default 0.001 s)"},
+        {"posture-weight", 0, "W", false, "trajectory: weight of the pull to the seed's posture (0.01)"},
+        {"output", 'o', "FILE", false, "trajectory: the joint angles of every sample (CSV)"},
         arm_option(),
     };
     c.options.insert(help_at, own.begin(), own.end());

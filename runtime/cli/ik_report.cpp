@@ -99,7 +99,6 @@ void run_benchmark(std::ostream& out, ik::IkSolver& solver, const ik::TargetOpti
     std::vector<double> ms, steps;
     std::int64_t successes = 0, violations = 0, newton = 0, attempts = 0;
     double left = 0, bound = 0;
-    const double reach = ik::reach_from_shoulder(robot);
     for (const ik::Target& t : targets) {
         ik::IkSolution s = solver.solve(t.pose, seed);
         if (each) write_result_line(*each, t, s);
@@ -110,7 +109,7 @@ void run_benchmark(std::ostream& out, ik::IkSolver& solver, const ik::TargetOpti
         if (s.converged) ++successes;
         if (!s.within_limits) ++violations;
         left += s.error.head<3>().norm();
-        bound += std::max(0.0, (t.pose.translation() - t.shoulder).norm() - reach);
+        bound += std::max(0.0, ik::unreachable_bound(robot, t.pose.translation()));
     }
     const auto n = static_cast<double>(std::max<std::size_t>(targets.size(), 1));
     const double success = 100.0 * static_cast<double>(successes) / n;
@@ -129,7 +128,8 @@ void run_benchmark(std::ostream& out, ik::IkSolver& solver, const ik::TargetOpti
     out << fmt::format("limit violations: {}\n", violations);
     if (set.set == ik::TargetSet::Unreachable)
         out << fmt::format("distance left to the target (mean): {:.4f} m; lower bound "
-                           "|target - shoulder| - reach: {:.4f} m (ratio {:.3f})\n",
+                           "(distance from the shoulder's circle less the reach): {:.4f} m "
+                           "(ratio {:.3f})\n",
                            left / n, bound / n, bound > 0 ? left / bound : 0.0);
     out << fmt::format("ik-benchmark: success={:.2f} mean_ms={:.4g} median_ms={:.4g} p95_ms={:.4g} "
                        "mean_iter={:.4g} limit_violations={}\n",

@@ -213,12 +213,14 @@ bool IkSolver::judge(const Eigen::Isometry3d& target, const Eigen::VectorXd& q, 
 IkSolution IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed) {
     const auto start = std::chrono::steady_clock::now();
     IkSolution out;
-    out.q = seed;
-    out.error = pose_error(target, robot::forward_kinematics(robot_, seed));
     double best = std::numeric_limits<double>::infinity();
+    // the answer until an attempt does better: the seed itself
+    judge(target, seed, out, best);
+    out.failure.clear();
     std::mt19937_64 rng(settings_.restart_seed);
     Eigen::VectorXd from = seed, q;
     const auto n = static_cast<Eigen::Index>(robot_.dof());
+    double run_on_error = std::numeric_limits<double>::infinity();  ///< passive: of the last run
     for (int k = 0; k < settings_.max_attempts && out.steps < settings_.step_budget; ++k) {
         ++out.attempts;
         bool next_random = true;
@@ -244,11 +246,17 @@ IkSolution IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorX
                     out.converged = true;
                     break;
                 }
-                // close but not settled: let the chain run on from where it is
-                if (finished && out.within_limits && out.q == q &&
-                    out.error.cwiseAbs().maxCoeff() < 1e3 * settings_.tolerance) {
+                // close but not settled: let the chain run on from where it is, as long as
+                // each run cuts the error by a fifth (in a flat valley near a singularity it
+                // crawls: a restart elsewhere does better)
+                const double error = out.error.cwiseAbs().maxCoeff();
+                if (finished && out.within_limits && out.q == q && error < 1e3 * settings_.tolerance &&
+                    error < 0.8 * run_on_error) {
                     from = q;
                     next_random = false;
+                    run_on_error = error;
+                } else {
+                    run_on_error = std::numeric_limits<double>::infinity();
                 }
             }
         }

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <random>
 
 namespace lbrm::ik {
@@ -34,6 +35,19 @@ double reach_from_shoulder(const robot::RobotDescription& robot) {
     double reach = 0;
     for (std::size_t i = 1; i < robot.dof(); ++i) reach += robot.joints[i].r.norm();
     return reach;
+}
+
+double unreachable_bound(const robot::RobotDescription& robot, const Eigen::Vector3d& target) {
+    const Eigen::Isometry3d base = robot::base_transform(robot);
+    const Eigen::Vector3d axis = base.linear().col(2);
+    const Eigen::Vector3d r1 = robot.dof() >= 1 ? robot.joints[0].r : Eigen::Vector3d::Zero();
+    // joint 2's origin is base * Rz(q1) * r1: a circle about joint 1's axis
+    const Eigen::Vector3d center = base.translation() + axis * r1.z();
+    const double radius = std::hypot(r1.x(), r1.y());
+    const Eigen::Vector3d d = target - center;
+    const double along = d.dot(axis);
+    const double radial = (d - along * axis).norm();
+    return std::hypot(along, radial - radius) - reach_from_shoulder(robot);
 }
 
 Eigen::VectorXd mid_limits(const robot::RobotDescription& robot) {

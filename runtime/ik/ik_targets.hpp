@@ -42,9 +42,13 @@ std::optional<std::vector<Target>> make_targets(const robot::RobotDescription& r
                                                 const TargetOptions& options, std::string& error);
 
 /// Upper bound on the distance from joint 2's origin to the flange: the distances between
-/// successive joint origins after joint 2, and to the flange. |target - shoulder| - reach is a
-/// lower bound on the distance any configuration leaves to an unreachable target.
+/// successive joint origins after joint 2, and to the flange.
 double reach_from_shoulder(const robot::RobotDescription& robot);
+
+/// A lower bound on the distance any configuration leaves to the point `target`: its distance
+/// from the circle joint 2's origin (the shoulder) runs on as joint 1 turns (the iiwa's sits
+/// 0.44 mm off joint 1's axis), less reach_from_shoulder.
+double unreachable_bound(const robot::RobotDescription& robot, const Eigen::Vector3d& target);
 
 /// The mid-limit seed.
 Eigen::VectorXd mid_limits(const robot::RobotDescription& robot);

@@ -17,6 +17,12 @@ add_test(NAME sim.main_example
                  ${PROJECT_SOURCE_DIR}/examples/two_axis_drive.lbr)
 set_tests_properties(sim.main_example PROPERTIES LABELS sim TIMEOUT 300)
 
+# the online IK example (a 6D pose command through Lbrm.IK.Lagrange at 1 kHz), its first 50 ms
+add_test(NAME sim.online_ik
+         COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_sim.py --lbrm $<TARGET_FILE:lbrm>
+                 ${PROJECT_SOURCE_DIR}/examples/online/Lbr3OnlineIK.lbr)
+set_tests_properties(sim.online_ik PROPERTIES LABELS sim TIMEOUT 300)
+
 # Ctrl-C keeps the rows computed (needs a POSIX signal; the run is killed after about a second)
 add_test(NAME sim.interrupt
          COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_interrupt.py --lbrm $<TARGET_FILE:lbrm>)

@@ -209,6 +209,53 @@ TEST_CASE("lbrm linearize prints a model's eigenvalue, --matrix its A") {
     CHECK(ev[0] == doctest::Approx(-3).epsilon(1e-5));
 }
 
+TEST_CASE("lbrm ik --trajectory: every sample converges from the last one, and -o has them all") {
+    lbrm::test::TempDir dir("ik_traj");
+    const std::string command = (dir.path / "command.csv").string();
+    {
+        // the LBR 3's flange where q_begin puts it, then moved 5 cm along y in 0.2 s
+        std::ofstream f(command);
+        f << "# t, x, y, z, roll, pitch, yaw\n";
+        f << "time,x,y,z,roll,pitch,yaw\n";
+        f << "0,0.21033998820976718,0,1.0090787294275987,0,0.3,0\n";
+        f << "0.2,0.21033998820976718,0.05,1.0090787294275987,0,0.3,0.1\n";
+    }
+    const std::string out = (dir.path / "q.csv").string();
+    const std::string lbr3 = LBRM_SOURCE_DIR "/examples/lbr3/Lbr3Symmetric.lbr";
+    Run r = run({"ik", lbr3, "--trajectory", command, "--sample-period", "0.01", "--seed",
+                 "0,0.3,0,-1.2,0,0.6,0", "-o", out});
+    CAPTURE(r.out);
+    CAPTURE(r.err);
+    REQUIRE(r.code == exit_ok);
+    CHECK(contains(r.out, "21 samples every 0.01 s"));
+    CHECK(contains(r.out, "ik-online: samples=21 converged=21 "));
+    std::ifstream in(out);
+    std::string line;
+    std::vector<std::vector<double>> rows;
+    std::getline(in, line);
+    CHECK(line == "time,q1,q2,q3,q4,q5,q6,q7,converged");
+    while (std::getline(in, line)) {
+        std::vector<double> row;
+        std::istringstream cells(line);
+        std::string cell;
+        while (std::getline(cells, cell, ',')) row.push_back(std::stod(cell));
+        rows.push_back(row);
+    }
+    REQUIRE(rows.size() == 21);
+    // each sample's q puts the flange on the command (lbrm fk), and the arm moves little
+    // between samples (the criterion is the distance from the last solution)
+    for (std::size_t k : {std::size_t{0}, std::size_t{10}, std::size_t{20}}) {
+        std::vector<double> q(rows[k].begin() + 1, rows[k].begin() + 8);
+        Run fk = run({"fk", lbr3, "--q", joined(q)});
+        std::vector<double> p = numbers_after(fk.out, "flange position:");
+        REQUIRE(p.size() == 3);
+        CHECK(std::abs(p[1] - 0.05 * static_cast<double>(k) / 20) < 1e-9);
+        CHECK(rows[k].back() == 1);
+    }
+    for (std::size_t k = 1; k < rows.size(); ++k)
+        for (int j = 1; j <= 7; ++j) CHECK(std::abs(rows[k][j] - rows[k - 1][j]) < 0.05);
+}
+
 TEST_CASE("lbrm ik and lbrm linearize: refusals and their codes") {
     lbrm::test::TempDir dir("ik_cli");
     auto refused = [](const std::vector<std::string>& args, const std::string& code, int exit) {
@@ -233,6 +280,18 @@ TEST_CASE("lbrm ik and lbrm linearize: refusals and their codes") {
     refused({"ik", iiwa, "--sample", "0"}, "L101", exit_usage);
     refused({"ik", iiwa, "--sample", "3", "--set", "far"}, "L101", exit_usage);
     refused({"ik", iiwa, "--sample", "3", "--distance", "-2"}, "L101", exit_usage);
+    refused({"ik", iiwa, "--trajectory", (dir.path / "none.csv").string()}, "L101", exit_usage);
+    refused({"ik", iiwa, "--target", t, "--sample-period", "0.01"}, "L101", exit_usage);
+    refused({"ik", iiwa, "--target", t, "--posture-weight", "1"}, "L101", exit_usage);
+    {
+        const std::string bad = (dir.path / "bad.csv").string();
+        std::ofstream(bad) << "t,x,y,z,roll,pitch,yaw\n0,1,2,3,0,0,0\n0.1,1,2\n";
+        CHECK(contains(refused({"ik", iiwa, "--trajectory", bad}, "L101", exit_usage),
+                       "bad.csv:3: 3 numbers, a row has 7"));
+        std::ofstream(bad) << "0,1,2,3,0,0,0\n0,1,2,3,0,0,0\n";
+        CHECK(contains(refused({"ik", iiwa, "--trajectory", bad}, "L101", exit_usage),
+                       "bad.csv:2: time 0 does not increase"));
+    }
     CHECK(contains(refused({"ik", iiwa, "--target", t, "--linearize"}, "L101", exit_model),
                    "--method passive"));
     // L102: arms the methods do not handle

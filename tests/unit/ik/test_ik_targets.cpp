@@ -194,3 +194,29 @@ TEST_CASE("the iiwa's target sets: within its limits, q4 = 0 in the singular set
         CHECK((f[5].translation() - t.shoulder).norm() == doctest::Approx(0.82).epsilon(1e-6));
     }
 }
+
+TEST_CASE("unreachable_bound: no configuration of the iiwa gets closer, and it is the shoulder circle's distance") {
+    ik_test::Workspace ws;
+    const robot::RobotDescription robot = ws.robot("examples/robots/iiwa14.lbr");
+    std::mt19937_64 rng(7);
+    auto unit = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+    const Eigen::Vector3d target(1.1, -0.9, 1.4);
+    const double bound = ik::unreachable_bound(robot, target);
+    for (int k = 0; k < 3000; ++k) {
+        Eigen::VectorXd q(7);
+        for (int j = 0; j < 7; ++j) {
+            const auto& l = robot.joints[static_cast<std::size_t>(j)].limits;
+            q[j] = *l.q_min + unit() * (*l.q_max - *l.q_min);
+        }
+        CHECK((robot::forward_kinematics(robot, q).translation() - target).norm() >= bound);
+    }
+    // the shoulder's circle: at the q1 that turns joint 2's origin towards the target, the bound
+    // is that origin's distance less the reach (checked by a fine scan of q1)
+    double closest = INFINITY;
+    for (int k = 0; k <= 200000; ++k) {
+        Eigen::VectorXd q = Eigen::VectorXd::Zero(7);
+        q[0] = -M_PI + 2 * M_PI * k / 200000.0;
+        closest = std::min(closest, (robot::frames(robot, q)[1].translation() - target).norm());
+    }
+    CHECK(bound == doctest::Approx(closest - ik::reach_from_shoulder(robot)).epsilon(1e-9));
+}

@@ -1,0 +1,149 @@
+#include "runtime/cli/ik_trajectory.hpp"
+
+#include "runtime/ik/pose_error.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+#include <ostream>
+
+namespace lbrm::cli {
+
+namespace {
+
+bool parse_row(const std::string& line, std::vector<double>& values) {
+    values.clear();
+    std::size_t pos = 0;
+    while (pos <= line.size()) {
+        std::size_t comma = line.find(',', pos);
+        std::string item = line.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+        std::size_t a = item.find_first_not_of(" \t\r"), b = item.find_last_not_of(" \t\r");
+        if (a == std::string::npos) return false;
+        item = item.substr(a, b - a + 1);
+        double v = 0;
+        auto [ptr, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
+        if (ec != std::errc() || ptr != item.data() + item.size() || !std::isfinite(v)) return false;
+        values.push_back(v);
+        if (comma == std::string::npos) break;
+        pos = comma + 1;
+    }
+    return true;
+}
+
+double percentile(std::vector<double> v, double p) {
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    auto rank = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())));
+    return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
+}
+
+}  // namespace
+
+std::optional<PoseCommand> read_pose_command(const std::string& path, std::string& error) {
+    std::ifstream in(path);
+    if (!in) {
+        error = fmt::format("cannot read `{}`", path);
+        return std::nullopt;
+    }
+    PoseCommand c;
+    std::string line;
+    std::vector<double> v;
+    bool header_allowed = true;
+    for (int number = 1; std::getline(in, line); ++number) {
+        if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+        if (!parse_row(line, v)) {
+            if (header_allowed) {
+                header_allowed = false;
+                continue;
+            }
+            error = fmt::format("{}:{}: not a row of numbers `t,x,y,z,roll,pitch,yaw`", path, number);
+            return std::nullopt;
+        }
+        header_allowed = false;
+        if (v.size() != 7) {
+            error = fmt::format("{}:{}: {} numbers, a row has 7 (t,x,y,z,roll,pitch,yaw)", path,
+                                number, v.size());
+            return std::nullopt;
+        }
+        if (!c.time.empty() && !(v[0] > c.time.back())) {
+            error = fmt::format("{}:{}: time {} does not increase", path, number, v[0]);
+            return std::nullopt;
+        }
+        c.time.push_back(v[0]);
+        c.pose.push_back({v[1], v[2], v[3], v[4], v[5], v[6]});
+    }
+    if (c.time.empty()) {
+        error = fmt::format("`{}` has no rows", path);
+        return std::nullopt;
+    }
+    return c;
+}
+
+std::array<double, 6> pose_at(const PoseCommand& c, double t) {
+    if (t <= c.time.front()) return c.pose.front();
+    if (t >= c.time.back()) return c.pose.back();
+    auto k = static_cast<std::size_t>(std::upper_bound(c.time.begin(), c.time.end(), t) - c.time.begin());
+    const double w = (t - c.time[k - 1]) / (c.time[k] - c.time[k - 1]);
+    std::array<double, 6> p{};
+    for (int i = 0; i < 6; ++i) p[i] = (1 - w) * c.pose[k - 1][i] + w * c.pose[k][i];
+    return p;
+}
+
+void run_trajectory(std::ostream& out, ik::IkSolver& solver, const PoseCommand& command,
+                    double period, const Eigen::VectorXd& seed, std::ostream* each) {
+    const auto samples =
+        static_cast<std::int64_t>(std::floor((command.time.back() - command.time.front()) / period + 1e-9)) + 1;
+    std::vector<double> us;
+    std::int64_t converged = 0, newton = 0, steps = 0, attempts = 0;
+    double worst = 0;
+    Eigen::VectorXd q = seed;
+    if (each) {
+        *each << "time";
+        for (std::size_t j = 1; j <= solver.robot().dof(); ++j) *each << ",q" << j;
+        *each << ",converged\n";
+    }
+    for (std::int64_t k = 0; k < samples; ++k) {
+        const double t = command.time.front() + static_cast<double>(k) * period;
+        std::array<double, 6> p = pose_at(command, t);
+        Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+        target.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+        target.linear() = ik::roll_pitch_yaw(p[3], p[4], p[5]);
+        ik::IkSolution s = solver.solve(target, q);
+        us.push_back(s.seconds * 1e6);
+        newton += s.newton_iterations;
+        steps += s.steps;
+        attempts += s.attempts;
+        if (s.converged) ++converged;
+        worst = std::max(worst, s.error.cwiseAbs().maxCoeff());
+        q = s.q;
+        if (each) {
+            std::string row = fmt::format("{:.17g}", t);
+            for (Eigen::Index j = 0; j < q.size(); ++j) row += fmt::format(",{:.17g}", q[j]);
+            *each << row << (s.converged ? ",1\n" : ",0\n");
+        }
+    }
+    const auto n = static_cast<double>(samples);
+    const double mean = std::accumulate(us.begin(), us.end(), 0.0) / n;
+    out << fmt::format("ik online: {}, {} samples every {:g} s, {} method, each from the last "
+                       "solution\n",
+                       solver.robot().name, samples, period, ik::method_name(solver.settings().method));
+    out << fmt::format("converged: {} of {}; largest error component left {:.3g}\n", converged,
+                       samples, worst);
+    out << fmt::format("IK time per sample: mean {:.4g} us, median {:.4g} us, p95 {:.4g} us, max "
+                       "{:.4g} us\n",
+                       mean, percentile(us, 0.5), percentile(us, 0.95), percentile(us, 1.0));
+    out << fmt::format("per sample: {:.3g} Newton iterations, {:.3g} integration steps, {:.3g} "
+                       "attempts (means)\n",
+                       static_cast<double>(newton) / n, static_cast<double>(steps) / n,
+                       static_cast<double>(attempts) / n);
+    out << fmt::format("ik-online: samples={} converged={} mean_us={:.4g} median_us={:.4g} "
+                       "p95_us={:.4g} max_us={:.4g} mean_newton={:.3g}\n",
+                       samples, converged, mean, percentile(us, 0.5), percentile(us, 0.95),
+                       percentile(us, 1.0), static_cast<double>(newton) / n);
+}
+
+}  // namespace lbrm::cli
