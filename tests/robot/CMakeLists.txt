@@ -35,7 +35,8 @@ set_tests_properties(robot.robotr3_oneaxis robot.robotr3_fullrobot PROPERTIES LA
 # (simulated at t = 0 through the REPL), `lbrm fk`, and the IK tables of `lbrm export`
 # (ik-json, ik-csv), agreeing to 1e-12 at random joint angles.
 foreach(example lbr3/Lbr3Symmetric lbr3/Lbr3Asymmetric rokviss/Rokviss
-                iss_inspection/IssInspection satellite_capture/SatelliteCapture robots/iiwa14)
+                iss_inspection/IssInspection satellite_capture/SatelliteCapture robots/iiwa14
+                robots/panda)
     get_filename_component(robot_name ${example} NAME)
     add_test(NAME robot.fk_consistency_${robot_name}
              COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_fk_consistency.py
