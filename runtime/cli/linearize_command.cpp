@@ -6,6 +6,7 @@
 #include "runtime/cli/linearization_print.hpp"
 #include "runtime/cli/model_session.hpp"
 #include "runtime/cli/run_settings.hpp"
+#include "runtime/cli/run_translation.hpp"
 #include "runtime/eval/compiled_model.hpp"
 #include "runtime/solve/linearize.hpp"
 
@@ -22,37 +23,25 @@ namespace {
 int run_linearize(const ParsedOptions& options, CommandContext& ctx) {
     ModelSession session(options, ctx);
     syntax::Diagnostics& diags = session.diagnostics();
-    std::optional<flat::FlatModel> model = session.flatten();
-    if (!model) return session.finish(false);
+    int exit_code = exit_ok;
+    std::optional<RunTranslation> translation = translate_for_run(session, options, exit_code);
+    if (!translation) return exit_code;
+    const RunSettings& settings = translation->settings;
     std::string problem;
-    std::optional<RunSettings> settings =
-        read_run_settings(options, model->experiment, session.class_name(), problem);
-    if (!settings) {
-        diags.error("L041", {}, problem);
-        return session.finish_with(exit_usage);
-    }
-    if (problem = apply_value_overrides(*model, settings->values); !problem.empty()) {
-        diags.error("L042", {}, problem);
-        return session.finish_with(exit_usage);
-    }
-    double at = settings->simulation.start_time;
+    double at = settings.simulation.start_time;
     if (auto text = options.value("at")) {
         const char* end = text->data() + text->size();
         auto [ptr, ec] = std::from_chars(text->data(), end, at);
         if (ec != std::errc() || ptr != end || !std::isfinite(at) ||
-            at < settings->simulation.start_time) {
+            at < settings.simulation.start_time) {
             diags.error("L105", {}, fmt::format("--at: `{}` is not a time at or after the start "
-                                                "time {}", *text, settings->simulation.start_time));
+                                                "time {}", *text, settings.simulation.start_time));
             return session.finish_with(exit_usage);
         }
     }
-    std::optional<dae::Dae> reduced = session.reduce(std::move(*model));
-    if (!reduced) return session.finish(false);
-    std::optional<eval::CompiledModel> compiled = eval::compile(*reduced, diags);
-    session.mark("compile");
-    if (!compiled || diags.has_errors()) return session.finish(false);
     std::optional<solve::Linearization> lin =
-        solve::linearize(*reduced, *compiled, settings->simulation, at, diags, problem);
+        solve::linearize(translation->dae, translation->compiled, settings.simulation, at,
+                         diags, problem);
     session.mark("linearize");
     if (!lin) {
         if (!diags.has_errors()) diags.error("L104", {}, "cannot linearize: " + problem);

@@ -9,6 +9,7 @@
 #include "runtime/cli/progress_bar.hpp"
 #include "runtime/cli/result_columns.hpp"
 #include "runtime/cli/run_settings.hpp"
+#include "runtime/cli/run_translation.hpp"
 #include "runtime/cli/run_summary.hpp"
 #include "runtime/eval/compiled_model.hpp"
 #include "runtime/results/result_writer.hpp"
@@ -73,43 +74,31 @@ private:
 int run_run(const ParsedOptions& options, CommandContext& ctx) {
     ModelSession session(options, ctx);
     syntax::Diagnostics& diags = session.diagnostics();
-    std::optional<flat::FlatModel> model = session.flatten();
-    if (!model) return session.finish(false);
-
+    int exit_code = exit_ok;
+    std::optional<RunTranslation> translation = translate_for_run(session, options, exit_code);
+    if (!translation) return exit_code;
+    const RunSettings& settings = translation->settings;
+    const dae::Dae& reduced = translation->dae;
+    const eval::CompiledModel& compiled = translation->compiled;
     std::string problem;
-    std::optional<RunSettings> settings =
-        read_run_settings(options, model->experiment, session.class_name(), problem);
-    if (!settings) {
-        diags.error("L041", {}, problem);
-        return session.finish_with(exit_usage);
-    }
-    if (problem = apply_value_overrides(*model, settings->values); !problem.empty()) {
-        diags.error("L042", {}, problem);
-        return session.finish_with(exit_usage);
-    }
-    std::optional<dae::Dae> reduced = session.reduce(std::move(*model));
-    if (!reduced) return session.finish(false);
-    std::optional<eval::CompiledModel> compiled = eval::compile(*reduced, diags);
-    session.mark("compile");
-    if (!compiled || diags.has_errors()) return session.finish(false);
 
     std::unique_ptr<results::ResultWriter> writer =
-        results::make_writer(settings->output_file, problem);
+        results::make_writer(settings.output_file, problem);
     if (!writer) {
         diags.error("L040", {}, problem);
         return session.finish_with(exit_io);
     }
-    ResultColumns columns(*reduced, settings->output_patterns);
+    ResultColumns columns(reduced, settings.output_patterns);
     double translation_seconds = session.elapsed();
 
     bool terminal = ctx.err.rdbuf() == std::cerr.rdbuf() && isatty(STDERR_FILENO);
-    const solve::SimulationOptions& sim = settings->simulation;
+    const solve::SimulationOptions& sim = settings.simulation;
     ProgressBar progress(ctx.err, terminal, sim.start_time, sim.stop_time);
     ResultObserver observer(*writer, columns, sim, progress);
     solve::SimulationResult result;
     {
         InterruptGuard guard;
-        result = solve::simulate(*reduced, *compiled, sim, observer, diags);
+        result = solve::simulate(reduced, compiled, sim, observer, diags);
     }
     progress.clear();
     session.mark("simulate");
@@ -121,7 +110,7 @@ int run_run(const ParsedOptions& options, CommandContext& ctx) {
     ctx.out << run_headline(session.class_name(), sim.start_time, result);
     if (observer.opened() && file_ok)
         ctx.out << fmt::format("  result file:          {} ({} rows of {} variables)\n",
-                               settings->output_file, writer->rows(),
+                               settings.output_file, writer->rows(),
                                columns.variables().size() + 1);
     else if (!observer.opened())
         ctx.out << "  result file:          not written (no row was computed)\n";
