@@ -1,6 +1,7 @@
 #include "runtime/cli/ik_report.hpp"
 
 #include "runtime/cli/linearization_print.hpp"
+#include "runtime/cli/sample_statistics.hpp"
 #include "runtime/solve/linearize.hpp"
 
 #include <fmt/format.h>
@@ -17,18 +18,6 @@ std::string values(const Eigen::VectorXd& v) {
     std::string s;
     for (Eigen::Index i = 0; i < v.size(); ++i) s += fmt::format("{}{:.17g}", i ? " " : "", v[i]);
     return s;
-}
-
-double percentile(std::vector<double> v, double p) {
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    // nearest rank
-    auto rank = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())));
-    return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
-}
-
-double mean(const std::vector<double>& v) {
-    return v.empty() ? 0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
 }  // namespace

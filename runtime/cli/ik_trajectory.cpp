@@ -1,5 +1,6 @@
 #include "runtime/cli/ik_trajectory.hpp"
 
+#include "runtime/cli/sample_statistics.hpp"
 #include "runtime/ik/pose_error.hpp"
 
 #include <fmt/format.h>
@@ -32,13 +33,6 @@ bool parse_row(const std::string& line, std::vector<double>& values) {
         pos = comma + 1;
     }
     return true;
-}
-
-double percentile(std::vector<double> v, double p) {
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    auto rank = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())));
-    return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
 }
 
 }  // namespace
@@ -127,7 +121,7 @@ void run_trajectory(std::ostream& out, ik::IkSolver& solver, const PoseCommand& 
         }
     }
     const auto n = static_cast<double>(samples);
-    const double mean = std::accumulate(us.begin(), us.end(), 0.0) / n;
+    const double mean_us = mean(us);
     out << fmt::format("ik online: {}, {} samples every {:g} s, {} method, each from the last "
                        "solution\n",
                        solver.robot().name, samples, period, ik::method_name(solver.settings().method));
@@ -135,14 +129,14 @@ void run_trajectory(std::ostream& out, ik::IkSolver& solver, const PoseCommand& 
                        samples, worst);
     out << fmt::format("IK time per sample: mean {:.4g} us, median {:.4g} us, p95 {:.4g} us, max "
                        "{:.4g} us\n",
-                       mean, percentile(us, 0.5), percentile(us, 0.95), percentile(us, 1.0));
+                       mean_us, percentile(us, 0.5), percentile(us, 0.95), percentile(us, 1.0));
     out << fmt::format("per sample: {:.3g} Newton iterations, {:.3g} integration steps, {:.3g} "
                        "attempts (means)\n",
                        static_cast<double>(newton) / n, static_cast<double>(steps) / n,
                        static_cast<double>(attempts) / n);
     out << fmt::format("ik-online: samples={} converged={} mean_us={:.4g} median_us={:.4g} "
                        "p95_us={:.4g} max_us={:.4g} mean_newton={:.3g}\n",
-                       samples, converged, mean, percentile(us, 0.5), percentile(us, 0.95),
+                       samples, converged, mean_us, percentile(us, 0.5), percentile(us, 0.95),
                        percentile(us, 1.0), static_cast<double>(newton) / n);
 }
 
