@@ -65,14 +65,15 @@ if(orocos_kdl_FOUND)
                      --smoke --workdir ${CMAKE_CURRENT_BINARY_DIR}/ik_bench)
     set_tests_properties(bench.ik_peer_smoke PROPERTIES LABELS bench TIMEOUT 120)
     # lbrm's own IK (lbrm ik --sample, lagrange and passive, --backend vm) on the peer's targets
-    # (checked equal to 1e-12): results against the URDF's kinematics, success floors, a
-    # bit-identical second run, iteration bounds, the unreachable set's lower bound; no time.
+    # for the iiwa and the Panda (checked equal to 1e-12): results against the URDF's kinematics,
+    # success floors, a bit-identical second run, iteration bounds, the unreachable set's lower
+    # bound; no time (about 70 s).
     add_test(NAME bench.ik_smoke
              COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/ik_bench.py
                      --peer $<TARGET_FILE:ik_peer> --lbrm $<TARGET_FILE:lbrm>
                      --robots ${PROJECT_SOURCE_DIR}/../shared/robots
                      --smoke --workdir ${CMAKE_CURRENT_BINARY_DIR}/ik_smoke)
-    set_tests_properties(bench.ik_smoke PROPERTIES LABELS bench TIMEOUT 180)
+    set_tests_properties(bench.ik_smoke PROPERTIES LABELS bench TIMEOUT 300)
 endif()
 
 # The 7-DOF LBR 3 example (examples/lbr3/Lbr3Symmetric.lbr: motors, elastic gears, controllers):

@@ -2,8 +2,8 @@
 """Issue 6's IK benchmark: lbrm's own IK (`lbrm ik MODEL --sample N`, the Lagrange and the
 passive-chain methods) beside its KDL peer ik_peer (KDL's NR_JL and LMA) on the random, singular
 and unreachable target sets of the KUKA iiwa 14 and the Franka Panda (../shared/robots), with
-the published TRAC-IK table beside it. lbrm runs where the robot has an lbr model (LBRM_MODELS:
-the iiwa; the Panda is KDL's only) and only with --lbrm.
+the published TRAC-IK table beside it. lbrm runs only with --lbrm, on the robots with an lbr
+model (LBRM_MODELS: examples/robots/iiwa14.lbr and panda.lbr, imported from the same URDFs).
 
 The chain files are written from the URDFs by tests/robot/urdf_chain.py (limits included).
 Solvers run: nr_jl (TRAC-IK's loop of KDL, no restarts), nr_jl_rr (TRAC-IK's KDL-RR rule:
@@ -16,17 +16,19 @@ lbrm runs: lagrange, passive and, on the unreachable set, passive with `--modify
 forward kinematics of the URDF chain (ik_lbrm.py); a mismatch is a failure (exit status 1,
 after the tables). The tables: every solver's figures, lbrm's ratios to each KDL solver
 (success, mean time, mean_iter: lbrm's integration steps against KDL's Newton or LMA
-iterations), and on the unreachable set the distance left against the lower bound
-|target - shoulder| - reach and against KDL LMA's.
+iterations), and on the unreachable set the distance left against the lower bound (the
+distance from the shoulder's circle less the reach; lbrm's printed figure must equal
+ik_lbrm.shoulder_bound's from the URDF) and against KDL LMA's.
 
 --smoke checks the harness and the results, not the time, on 20 iiwa targets per set. Without
 --lbrm (the ctest bench.ik_peer_smoke), KDL's: each run ends with one parsable `ik-benchmark:`
 line, success reaches a floor measured with a margin, a second run gives the same figures, and
 on the unreachable set no solver ends closer to a target than the lower bound allows. With
---lbrm (bench.ik_smoke), lbrm's with --backend vm (no JIT compile time): the targets are the
-peer's, the results agree with the URDF's kinematics, success floors, a second run writes a
-bit-identical results file, mean_iter under a generous bound, on the unreachable set no result
-closer to its target than the lower bound and the passive chain with L = 0.1 within 10 % of it.
+--lbrm (bench.ik_smoke), lbrm's with --backend vm (no JIT compile time) on 20 targets a set of
+both robots (LBRM_SMOKE): the targets are the peer's, the results agree with the URDF's
+kinematics, success floors, a second run writes a bit-identical results file, mean_iter under a
+generous bound, on the unreachable set no result closer to its target than the lower bound and
+the passive chain with L = 0.1 within LBRM_SMOKE_LEFT_RATIO of it.
 
 Usage: ik_bench.py --peer PATH [--lbrm PATH] [--backend vm|jit|tiered] [--robots DIR]
                    [--workdir DIR] [--smoke] [--random N] [--others N] [--seed S]
@@ -66,7 +68,8 @@ SMOKE_FLOORS = {("random", "nr_jl"): 25.0, ("random", "nr_jl_rr"): 80.0,
                 ("singular", "nr_jl_rr100"): 85.0, ("singular", "lma"): 75.0}
 
 # lbrm's own IK: the robots with an lbr model, and the runs (name: lbrm ik arguments, sets).
-LBRM_MODELS = {"iiwa14": os.path.join(HERE, "..", "..", "examples", "robots", "iiwa14.lbr")}
+LBRM_MODELS = {name: os.path.join(HERE, "..", "..", "examples", "robots", name + ".lbr")
+               for name in ("iiwa14", "panda")}
 ALL_SETS = ("random", "singular", "unreachable")
 LBRM_RUNS = {
     "lagrange": (["--method", "lagrange"], ALL_SETS),
@@ -75,18 +78,21 @@ LBRM_RUNS = {
 }
 LBRM_TOLERANCE = 1e-5  # lbrm ik's default --tolerance, the peer's eps
 LBRM_STEP_BUDGET, LBRM_MAX_ATTEMPTS = 20000, 50  # lbrm ik's defaults, per query
-# lbrm smoke (--backend vm, seed 1), measured 2026-12-25 at b0b1583: 20 targets per set, 8 for
-# the Lagrange on the unreachable set (each of those spends its whole budget, ~0.8 s a target
-# on the vm). Success (random: lagrange 20/20, passive 19; singular: 20, 18) lowered by about 2
-# targets; mean_iter (integration steps; random 296, 206; singular 1798, 302) bounded at 3x or
-# more, and on the unreachable set by the step budget (measured 20000, 9943, 9477).
-LBRM_SMOKE_COUNT = {("unreachable", "lagrange"): 8}
+# lbrm smoke (--backend vm, seed 1): 20 targets a set and robot, fewer for the Lagrange on the
+# unreachable set (each of those spends its whole budget, ~0.8 s a target on the vm). The same
+# floors and bounds for both robots, measured 2026-12-25 at 13b17d1: success (iiwa random:
+# lagrange 20/20, passive 20; singular 20, 18; Panda random 20, 20) lowered by about 2 targets;
+# mean_iter (integration steps; iiwa random 298, 354, singular 1781, 1246 (302 at b0b1583,
+# before 6e9a04f's run-on rule of the passive chain); Panda random 305, 177) bounded at 3x or
+# more, and on the unreachable set by the step budget.
+LBRM_SMOKE = {"iiwa14": {("unreachable", "lagrange"): 8}, "panda": {("unreachable", "lagrange"): 4}}
 LBRM_SMOKE_FLOORS = {("random", "lagrange"): 90.0, ("singular", "lagrange"): 90.0,
                      ("random", "passive"): 85.0, ("singular", "passive"): 80.0}
 LBRM_SMOKE_MAX_ITER = {("random", "lagrange"): 1500, ("singular", "lagrange"): 6000,
-                       ("random", "passive"): 1000, ("singular", "passive"): 1000}
+                       ("random", "passive"): 1000, ("singular", "passive"): 4000}
 # the passive chain with L = 0.1 on the unreachable set: mean distance left within this factor
-# of the lower bound (measured 1.081)
+# of the closest KDL's peer found (ik_peer's `at most`: bound-constrained Gauss-Newton from
+# several starts; measured iiwa 1.066, Panda 1.034)
 LBRM_SMOKE_LEFT_RATIO = 1.10
 
 LINE = re.compile(r"^ik-benchmark: success=(?P<success>[0-9.]+) mean_ms=(?P<mean_ms>[0-9.]+) "
@@ -137,10 +143,10 @@ def run(peer, chain, set_name, solver, samples, seed, dump_targets=None):
 
 def lbrm_case(lbrm, robot, chain, set_name, variant, count, seed, backend, workdir, peer_dump,
               tag=""):
-    """One lbrm ik benchmark run: (figures, failures, notes). Its results file is read and
-    checked (ik_lbrm.py): the targets against the peer's dump, the solutions against the URDF's
+    """One lbrm ik benchmark run: (figures, failures). Its results file is read and checked
+    (ik_lbrm.py): the targets against the peer's dump, the solutions against the URDF's
     kinematics, the summary line against the rows, and on the unreachable set every distance
-    left against the lower bound."""
+    left against the lower bound and the printed bound against the URDF's."""
     arguments, _ = LBRM_RUNS[variant]
     dump = ik_lbrm.dump_path(workdir, robot, set_name, variant, tag)
     f = ik_lbrm.run(lbrm, LBRM_MODELS[robot], set_name, arguments, count, seed, backend, dump)
@@ -148,9 +154,7 @@ def lbrm_case(lbrm, robot, chain, set_name, variant, count, seed, backend, workd
     rows = ik_lbrm.read_results(dump, n)
     failures = ik_lbrm.compare_targets(peer_dump, rows, n)
     limits = ik_lbrm.limits_of(chain)
-    problems, notes = ik_lbrm.check_rows(chain, rows, LBRM_TOLERANCE, limits,
-                                         [0.5 * (lo + hi) for lo, hi in limits])
-    failures += problems
+    failures += ik_lbrm.check_rows(chain, rows, LBRM_TOLERANCE, limits)
     if len(rows) != count:
         failures.append(f"{len(rows)} result lines for {count} targets")
     converged = sum(r["converged"] for r in rows)
@@ -181,50 +185,53 @@ def lbrm_case(lbrm, robot, chain, set_name, variant, count, seed, backend, workd
         if abs(f["left_rows"] - f["left"]) > 1e-4:
             failures.append(f"distance left {f['left']} m printed, {f['left_rows']} m from the "
                             f"results file")
-    if len(notes) > 1:
-        notes = [f"{len(notes)} targets like this one: {notes[0]}"]
-    label = f"lbrm {robot} {set_name} {variant}: "
-    return f, [label + x for x in failures], [label + x for x in notes]
+        if abs(f["bound_exact"] - f["bound"]) > 1e-4:  # printed to 4 decimals
+            failures.append(f"lower bound {f['bound']} m printed, {f['bound_exact']:.6f} m over "
+                            f"the shoulder's circle of the URDF")
+    return f, [f"lbrm {robot} {set_name} {variant}: " + x for x in failures]
 
 
-def lbrm_smoke(lbrm, peer, chain_path, chain, workdir):
+def lbrm_smoke(lbrm, peer, robots, workdir):
     """The ctest bench.ik_smoke (module docstring), on the vm back end."""
-    failures, notes = [], []
-    for set_name in ALL_SETS:
-        for variant, (_, sets) in LBRM_RUNS.items():
-            if set_name not in sets:
-                continue
-            count = LBRM_SMOKE_COUNT.get((set_name, variant), 20)
-            peer_dump = os.path.join(workdir, f"peer-iiwa14-{set_name}-{count}.txt")
-            run(peer, chain_path, set_name, "lma", count, 1, dump_targets=peer_dump)
-            first, fails, note = lbrm_case(lbrm, "iiwa14", chain, set_name, variant, count, 1,
-                                           "vm", workdir, peer_dump)
-            again, fails2, _ = lbrm_case(lbrm, "iiwa14", chain, set_name, variant, count, 1, "vm",
-                                         workdir, peer_dump, tag="-again")
-            failures += fails + [x for x in fails2 if x not in fails]
-            notes += note
-            left = (f" left {first['left']:.4f} m (bound {first['bound']:.4f} m printed, "
-                    f"{first['bound_exact']:.4f} m exact)" if set_name == "unreachable" else "")
-            print(f"{set_name:12} {variant:13} {count:3} targets: success "
-                  f"{first['success']:6.2f} % mean_iter {first['mean_iter']:7.1f} newton "
-                  f"{first['newton']:7.1f} violations {int(first['limit_violations'])}{left}")
-            where = f"lbrm iiwa14 {set_name} {variant}: "
-            if not ik_lbrm.same_file(first["dump"], again["dump"]):
-                failures.append(where + f"a second run wrote a different results file "
-                                f"({first['dump']}, {again['dump']})")
-            floor = LBRM_SMOKE_FLOORS.get((set_name, variant))
-            if floor is not None and first["success"] < floor:
-                failures.append(where + f"success {first['success']} % below the floor {floor} %")
-            bound = LBRM_SMOKE_MAX_ITER.get((set_name, variant), LBRM_STEP_BUDGET)
-            if not first["mean_iter"] <= bound:
-                failures.append(where + f"mean_iter {first['mean_iter']} above {bound}")
-            if variant == "passive_L0.1":
-                ratio = first["left"] / first["bound_exact"]
-                if not ratio <= LBRM_SMOKE_LEFT_RATIO:
-                    failures.append(where + f"{first['left']} m left, {ratio:.3f} times the lower "
-                                    f"bound (at most {LBRM_SMOKE_LEFT_RATIO})")
-    for n in notes:
-        print("NOTE:", n)
+    failures = []
+    for robot, counts in LBRM_SMOKE.items():
+        chain_path = write_chain(robots, workdir, robot)
+        urdf, tip, robot_sets = ROBOTS[robot]
+        chain = urdf_chain.read_chain(os.path.join(robots, urdf), tip=tip)
+        for set_name in robot_sets:
+            for variant, (_, sets) in LBRM_RUNS.items():
+                if set_name not in sets:
+                    continue
+                count = counts.get((set_name, variant), 20)
+                peer_dump = os.path.join(workdir, f"peer-{robot}-{set_name}-{count}.txt")
+                kdl = run(peer, chain_path, set_name, "lma", count, 1, dump_targets=peer_dump)
+                first, fails = lbrm_case(lbrm, robot, chain, set_name, variant, count, 1, "vm",
+                                         workdir, peer_dump)
+                again, fails2 = lbrm_case(lbrm, robot, chain, set_name, variant, count, 1, "vm",
+                                          workdir, peer_dump, tag="-again")
+                failures += fails + [x for x in fails2 if x not in fails]
+                left = (f" left {first['left']:.4f} m (bound {first['bound']:.4f} m, KDL's best "
+                        f"{kdl['best']:.4f} m)" if set_name == "unreachable" else "")
+                print(f"{robot:7} {set_name:12} {variant:13} {count:3} targets: success "
+                      f"{first['success']:6.2f} % mean_iter {first['mean_iter']:7.1f} newton "
+                      f"{first['newton']:7.1f} violations {int(first['limit_violations'])}{left}")
+                where = f"lbrm {robot} {set_name} {variant}: "
+                if not ik_lbrm.same_file(first["dump"], again["dump"]):
+                    failures.append(where + f"a second run wrote a different results file "
+                                    f"({first['dump']}, {again['dump']})")
+                floor = LBRM_SMOKE_FLOORS.get((set_name, variant))
+                if floor is not None and first["success"] < floor:
+                    failures.append(where + f"success {first['success']} % below the floor "
+                                    f"{floor} %")
+                bound = LBRM_SMOKE_MAX_ITER.get((set_name, variant), LBRM_STEP_BUDGET)
+                if not first["mean_iter"] <= bound:
+                    failures.append(where + f"mean_iter {first['mean_iter']} above {bound}")
+                if variant == "passive_L0.1":
+                    ratio = first["left"] / kdl["best"]
+                    if not ratio <= LBRM_SMOKE_LEFT_RATIO:
+                        failures.append(where + f"{first['left']} m left, {ratio:.3f} times the "
+                                        f"closest KDL's peer found, {kdl['best']} m (at most "
+                                        f"{LBRM_SMOKE_LEFT_RATIO})")
     for f in failures:
         print("FAIL:", f)
     return 1 if failures else 0
@@ -268,7 +275,7 @@ def ratio(a, b, digits=2):
 
 
 def full(peer, robots, workdir, random_count, other_count, seed, lbrm, backend):
-    rows, failures, notes = [], [], []
+    rows, failures = [], []
     for name in ROBOTS:
         chain_path = write_chain(robots, workdir, name)
         chain = urdf_chain.read_chain(os.path.join(robots, ROBOTS[name][0]), tip=ROBOTS[name][1])
@@ -285,11 +292,10 @@ def full(peer, robots, workdir, random_count, other_count, seed, lbrm, backend):
             for variant, (_, sets) in LBRM_RUNS.items():
                 if set_name not in sets:
                     continue
-                figures, fails, note = lbrm_case(lbrm, name, chain, set_name, variant, count,
-                                                 seed, backend, workdir, peer_dump)
+                figures, fails = lbrm_case(lbrm, name, chain, set_name, variant, count, seed,
+                                           backend, workdir, peer_dump)
                 sys.stdout.write(figures["text"])
                 failures += fails
-                notes += note
                 rows.append((name, set_name, count, "lbrm " + variant, figures))
     print("\n| robot | set | targets | solver | success % | mean ms | median ms | p95 ms | "
           "mean iter | limit viol. | left m (best, bound m) |")
@@ -322,24 +328,22 @@ def full(peer, robots, workdir, random_count, other_count, seed, lbrm, backend):
             print(f"| {name} | {set_name} | {solver[5:]} | " + " | ".join(cells) + " |")
         unreachable = [r for r in lbrm_rows if r[1] == "unreachable"]
         if unreachable:
-            print("\nunreachable set, mean distance left (m) against the lower bound "
-                  "|target - shoulder| - reach and against KDL LMA's:")
-            print("(the bound as lbrm prints it, at the drawn q's shoulder; in brackets over every "
-                  "shoulder position, ik_lbrm.shoulder_bound)")
-            print("\n| robot | lbrm | left | lower bound | left / bound | KDL LMA left | "
-                  "left / LMA's | best found (KDL) |")
-            print("|---|---|---|---|---|---|---|---|")
+            print("\nunreachable set, mean distance left (m) against the lower bound (distance "
+                  "from the shoulder's circle less the reach, as lbrm prints it and "
+                  "ik_lbrm.shoulder_bound computes it from the URDF), against the closest KDL's "
+                  "peer found within the limits (best) and against KDL LMA's:")
+            print("\n| robot | lbrm | left | lower bound | left / bound | best (KDL) | "
+                  "left / best | KDL LMA left | left / LMA's |")
+            print("|---|---|---|---|---|---|---|---|---|")
             for name, _, _, solver, f in unreachable:
                 k = next(r[4] for r in rows if r[:2] == (name, "unreachable") and r[3] == "lma")
-                print(f"| {name} | {solver[5:]} | {f['left']:.4f} | {f['bound']:.4f} "
-                      f"({f['bound_exact']:.4f}) | "
-                      f"{ratio(f['left'], f['bound'], 3)} | {k['left']:.4f} | "
-                      f"{ratio(f['left'], k['left'], 3)} | {k['best']:.4f} |")
+                print(f"| {name} | {solver[5:]} | {f['left']:.4f} | {f['bound_exact']:.4f} | "
+                      f"{ratio(f['left'], f['bound_exact'], 3)} | {k['best']:.4f} | "
+                      f"{ratio(f['left'], k['best'], 3)} | {k['left']:.4f} | "
+                      f"{ratio(f['left'], k['left'], 3)} |")
     print("\npublished (TRAC-IK v1.4.6, 10,000 random targets, 5 ms wall time per query):")
     for name, table in PUBLISHED.items():
         print(f"  {name}: " + ", ".join(f"{k} {v:.2f} %" for k, v in table.items()))
-    for n in notes:
-        print("NOTE:", n)
     for f in failures:
         print("FAIL:", f)
     return 1 if failures else 0
@@ -361,11 +365,7 @@ def main():
     os.makedirs(args.workdir, exist_ok=True)
     try:
         if args.smoke and args.lbrm:
-            urdf, tip, _ = ROBOTS["iiwa14"]
-            chain_path = write_chain(args.robots, args.workdir, "iiwa14")
-            return lbrm_smoke(args.lbrm, args.peer, chain_path,
-                              urdf_chain.read_chain(os.path.join(args.robots, urdf), tip=tip),
-                              args.workdir)
+            return lbrm_smoke(args.lbrm, args.peer, args.robots, args.workdir)
         if args.smoke:
             return smoke(args.peer, write_chain(args.robots, args.workdir, "iiwa14"))
         return full(args.peer, args.robots, args.workdir, args.random, args.others, args.seed,

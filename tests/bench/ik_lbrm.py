@@ -119,9 +119,12 @@ def shoulder_bound(chain, q, target_p):
     target_p to the nearest shoulder position less the reach (at least 0). The shoulder is the
     origin of movable joint 2, the reach the sum of the distances between successive joint
     origins after it and to the tip (URDF origins). The shoulder turns with joint 1 on a circle
-    about its axis (the iiwa's is 0.44 mm off that axis), so the nearest point of that circle
-    is used, not the shoulder at the drawn q; ik_peer and lbrm ik print the latter, which can
-    exceed the distance left by up to the circle's diameter."""
+    about its axis (the iiwa's is 0.44 mm off that axis; the Panda's on it, a circle of radius
+    0), so the nearest point of that circle is used, not the shoulder at the drawn q (which
+    ik_peer prints, and which can exceed the distance left by up to the circle's diameter).
+    lbrm ik prints the mean of this bound (ik::unreachable_bound), computed from its model, not
+    from the URDF; ik_bench.py checks the two agree. The circle, hence the bound, does not
+    depend on q."""
     p, rotation, movable, shoulder, reach, axis1 = np.zeros(3), np.eye(3), 0, None, 0.0, None
     for s in chain["segments"]:
         if shoulder is not None:
@@ -148,14 +151,12 @@ def shoulder_bound(chain, q, target_p):
     return max(0.0, nearest - reach)
 
 
-def check_rows(chain, rows, tolerance, limits, seed):
-    """(failures, notes) where the dumped results disagree with forward kinematics of the URDF
+def check_rows(chain, rows, tolerance, limits):
+    """Failures (strings) where the dumped results disagree with forward kinematics of the URDF
     chain: the position error (every row), a converged row whose pose misses the tolerance or
-    whose q breaks a limit, a row whose `within limits` flag is wrong. One wrong flag is a note
-    instead: the seed itself, returned unjudged when every attempt of a query failed, flagged
-    outside the limits it holds (IkSolution::within_limits is left false; reported to the lead,
-    2026-12-25); when lbrm sets the flag the note goes away."""
-    failures, notes = [], []
+    whose q breaks a limit, a row whose `within limits` flag is wrong (also the seed returned
+    when every attempt failed: lbrm judges its limits too since 6e9a04f)."""
+    failures = []
     for i, r in enumerate(rows):
         position, rotation = forward(chain, r["solution"])
         target_p = np.array(r["target"][:3])
@@ -166,12 +167,8 @@ def check_rows(chain, rows, tolerance, limits, seed):
                             f"{r['error'][:3]} in the results file")
         within = all(lo <= x <= hi for x, (lo, hi) in zip(r["solution"], limits))
         if within != r["within"]:
-            message = (f"target {i + 1}: `within limits` is {int(r['within'])}, the limits say "
-                       f"{int(within)}")
-            if within and not r["converged"] and list(r["solution"]) == list(seed):
-                notes.append(message + " (the seed, returned unjudged)")
-            else:
-                failures.append(message)
+            failures.append(f"target {i + 1}: `within limits` is {int(r['within'])}, the limits "
+                            f"say {int(within)}")
         if r["converged"]:
             d = target_rotation @ rotation.T  # rotation left, base frame
             sin_angle = 0.5 * np.linalg.norm([d[2, 1] - d[1, 2], d[0, 2] - d[2, 0],
@@ -181,7 +178,7 @@ def check_rows(chain, rows, tolerance, limits, seed):
                 failures.append(f"target {i + 1}: marked converged, but the URDF's kinematics "
                                 f"leave {e} m and a rotation of {sin_angle:.3g} rad "
                                 f"(within limits: {within})")
-    return failures, notes
+    return failures
 
 
 def limits_of(chain):
