@@ -43,6 +43,7 @@ private:
 };
 
 constexpr int kNewtonIterations = 15;
+constexpr std::int64_t kHomotopySteps = 2000;
 
 /// One draw in [0, 1) from the top 53 bits (portable, unlike std::uniform_real_distribution).
 double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
@@ -230,7 +231,9 @@ IkSolution IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorX
                 break;
             }
             Eigen::VectorXd path;
-            if (integrate(target, from, 1.0, settings_.step_budget - out.steps, out, path)) {
+            // a homotopy that crawls (its path near a singularity) is better left for a restart
+            const std::int64_t steps_left = std::min(settings_.step_budget - out.steps, kHomotopySteps);
+            if (integrate(target, from, 1.0, steps_left, out, path)) {
                 Eigen::VectorXd lambda = path.tail(static_cast<Eigen::Index>(lambda_.size()));
                 if (newton(target, from, path.head(n), &lambda, out, q) && judge(target, q, out, best)) {
                     out.converged = true;
