@@ -15,6 +15,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <functional>
 #include <ostream>
 
 namespace lbrm::cli {
@@ -81,6 +82,93 @@ bool read_settings(const ParsedOptions& options, ik::IkSettings& s, std::string&
     return true;
 }
 
+/// The benchmark's target set from --sample, --random-seed, --set, --elbow, --distance.
+bool read_target_options(const ParsedOptions& options, ik::TargetOptions& set, std::string& error) {
+    auto count = parse_value<int>(*options.value("sample"));
+    if (!count || *count < 1) {
+        error = fmt::format("--sample: `{}` is not a whole number of at least 1", *options.value("sample"));
+        return false;
+    }
+    set.count = *count;
+    if (auto text = options.value("random-seed")) {
+        auto v = parse_value<std::uint64_t>(*text);
+        if (!v) return error = fmt::format("--random-seed: `{}` is not a whole number", *text), false;
+        set.seed = *v;
+    }
+    if (auto text = options.value("set")) {
+        auto v = ik::parse_target_set(*text);
+        if (!v) return error = fmt::format("--set: `{}` is not a set (random, singular, unreachable)", *text), false;
+        set.set = *v;
+    }
+    if (auto text = options.value("elbow")) {
+        auto v = parse_value<int>(*text);
+        if (!v) return error = fmt::format("--elbow: `{}` is not a joint number", *text), false;
+        set.elbow = *v;
+    }
+    if (auto text = options.value("distance")) {
+        auto v = parse_value<double>(*text);
+        if (!v || *v <= 0) return error = fmt::format("--distance: `{}` is not a positive number", *text), false;
+        set.distance = *v;
+    }
+    return true;
+}
+
+/// --target x,y,z,roll,pitch,yaw as a pose.
+std::optional<Eigen::Isometry3d> read_target(const ParsedOptions& options, std::string& error) {
+    auto v = parse_joint_vector(*options.value("target"), 6, error);
+    if (!v) return error = "--target x,y,z,roll,pitch,yaw: " + error, std::nullopt;
+    Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+    target.translation() = v->head<3>();
+    target.linear() = ik::roll_pitch_yaw((*v)[3], (*v)[4], (*v)[5]);
+    return target;
+}
+
+/// Tracking with the Lagrange method: a posture criterion about the start (the seed) keeps the
+/// arm from drifting along its self-motion from sample to sample (--posture-weight).
+bool add_posture_criterion(const ParsedOptions& options, const Eigen::VectorXd& seed,
+                           ik::IkSettings& settings, std::string& error) {
+    double weight = 1e-2;
+    if (auto text = options.value("posture-weight")) {
+        auto v = parse_value<double>(*text);
+        if (!v || *v < 0) return error = fmt::format("--posture-weight: `{}` is not a number >= 0", *text), false;
+        weight = *v;
+    }
+    std::string q;
+    for (Eigen::Index j = 0; j < seed.size(); ++j) q += fmt::format("{}{}", j ? ", " : "", seed[j]);
+    settings.modifications.insert(settings.modifications.begin(),
+                                  {fmt::format("q_posture = {{{}}}", q),
+                                   fmt::format("P_posture = {} * identity({})", weight, seed.size())});
+    return true;
+}
+
+/// Runs `report`, giving it the stream of `path` (written atomically: it grows as results come
+/// and gets its name when complete) when one is given; "" or what kept the file from being written.
+std::string with_result_file(const std::optional<std::string>& path,
+                             const std::function<void(std::ostream*)>& report) {
+    if (!path) {
+        report(nullptr);
+        return "";
+    }
+    return write_file_atomically(*path, [&](std::ostream& file) { report(&file); });
+}
+
+/// The arm must be one the IK models handle (L102).
+bool check_arm(const robot::RobotDescription& robot, ik::IkMethod method, syntax::Diagnostics& diags) {
+    for (const robot::Joint& j : robot.joints)
+        if (j.type != robot::JointType::Revolute) {
+            diags.error("L102", {}, fmt::format("unsupported: IK of prismatic joints (joint `{}`): "
+                                                "the stdlib's IK models have revolute joints only",
+                                                j.name));
+            return false;
+        }
+    if (method == ik::IkMethod::Lagrange && robot.dof() < 6) {
+        diags.error("L102", {}, fmt::format("the Lagrange method needs at least 6 joints (the arm "
+                                            "has {}): use --method passive", robot.dof()));
+        return false;
+    }
+    return true;
+}
+
 int run_ik(const ParsedOptions& options, CommandContext& ctx) {
     ModelSession session(options, ctx);
     syntax::Diagnostics& diags = session.diagnostics();
@@ -103,103 +191,34 @@ int run_ik(const ParsedOptions& options, CommandContext& ctx) {
                                                 : "goes with --trajectory"));
         period = *v;
     }
+    if (options.has("posture-weight") && !(trajectory && settings.method == ik::IkMethod::Lagrange))
+        return usage("--posture-weight goes with --trajectory and the Lagrange method");
     std::optional<PoseCommand> command;
-    if (trajectory) {
-        command = read_pose_command(*options.value("trajectory"), error);
-        if (!command) return usage("--trajectory: " + error);
-    }
+    if (trajectory && !(command = read_pose_command(*options.value("trajectory"), error)))
+        return usage("--trajectory: " + error);
+    ik::TargetOptions set;
+    if (sample && !read_target_options(options, set, error)) return usage(error);
+    std::optional<Eigen::Isometry3d> target;
+    if (options.has("target") && !(target = read_target(options, error))) return usage(error);
+
     std::optional<ModelRobot> mr = load_robot(session, options.value("arm"));
     if (!mr) return session.finish(false);
     const robot::RobotDescription& robot = mr->robot;
-    for (const robot::Joint& j : robot.joints)
-        if (j.type != robot::JointType::Revolute) {
-            diags.error("L102", {}, fmt::format("unsupported: IK of prismatic joints (joint `{}`): "
-                                                "the stdlib's IK models have revolute joints only",
-                                                j.name));
-            return session.finish(false);
-        }
-    if (settings.method == ik::IkMethod::Lagrange && robot.dof() < 6) {
-        diags.error("L102", {}, fmt::format("the Lagrange method needs at least 6 joints (the arm "
-                                            "has {}): use --method passive", robot.dof()));
-        return session.finish(false);
-    }
+    if (!check_arm(robot, settings.method, diags)) return session.finish(false);
     Eigen::VectorXd seed = ik::mid_limits(robot);
     if (auto text = options.value("seed")) {
         auto q = parse_joint_vector(*text, robot.dof(), error);
         if (!q) return usage("--seed: " + error);
         seed = *q;
     }
-    std::optional<Eigen::Isometry3d> target;
-    ik::TargetOptions set;
-    if (sample) {
-        if (!parse_value<int>(*options.value("sample")) || *parse_value<int>(*options.value("sample")) < 1)
-            return usage(fmt::format("--sample: `{}` is not a whole number of at least 1",
-                                     *options.value("sample")));
-        set.count = *parse_value<int>(*options.value("sample"));
-        if (auto text = options.value("random-seed")) {
-            auto v = parse_value<std::uint64_t>(*text);
-            if (!v) return usage(fmt::format("--random-seed: `{}` is not a whole number", *text));
-            set.seed = *v;
-        }
-        if (auto text = options.value("set")) {
-            auto s = ik::parse_target_set(*text);
-            if (!s) return usage(fmt::format("--set: `{}` is not a set (random, singular, unreachable)", *text));
-            set.set = *s;
-        }
-        if (auto text = options.value("elbow")) {
-            auto v = parse_value<int>(*text);
-            if (!v) return usage(fmt::format("--elbow: `{}` is not a joint number", *text));
-            set.elbow = *v;
-        }
-        if (auto text = options.value("distance")) {
-            auto v = parse_value<double>(*text);
-            if (!v || *v <= 0) return usage(fmt::format("--distance: `{}` is not a positive number", *text));
-            set.distance = *v;
-        }
-    } else if (!trajectory) {
-        auto v = parse_joint_vector(*options.value("target"), 6, error);
-        if (!v) return usage("--target x,y,z,roll,pitch,yaw: " + error);
-        target = Eigen::Isometry3d::Identity();
-        target->translation() = v->head<3>();
-        target->linear() = ik::roll_pitch_yaw((*v)[3], (*v)[4], (*v)[5]);
-    }
-    if (trajectory && settings.method == ik::IkMethod::Lagrange) {
-        // the posture criterion, about the start (the seed), keeps the tracking arm from
-        // drifting along its self-motion from sample to sample
-        double weight = 1e-2;
-        if (auto text = options.value("posture-weight")) {
-            auto v = parse_value<double>(*text);
-            if (!v || *v < 0) return usage(fmt::format("--posture-weight: `{}` is not a number >= 0", *text));
-            weight = *v;
-        }
-        std::string q;
-        for (Eigen::Index j = 0; j < seed.size(); ++j) q += fmt::format("{}{}", j ? ", " : "", seed[j]);
-        settings.modifications.insert(settings.modifications.begin(),
-                                      {fmt::format("q_posture = {{{}}}", q),
-                                       fmt::format("P_posture = {} * identity({})", weight, seed.size())});
-    } else if (options.has("posture-weight")) {
-        return usage("--posture-weight goes with --trajectory and the Lagrange method");
-    }
+    if (trajectory && settings.method == ik::IkMethod::Lagrange &&
+        !add_posture_criterion(options, seed, settings, error))
+        return usage(error);
     std::unique_ptr<ik::IkSolver> solver = ik::IkSolver::create(session.library(), robot, settings, diags);
     session.mark("compile");
     if (!solver) return session.finish(false);
-    if (trajectory) {
-        std::string problem;
-        if (auto path = options.value("output")) {
-            problem = write_file_atomically(*path, [&](std::ostream& file) {
-                run_trajectory(ctx.out, *solver, *command, period, seed, &file);
-            });
-        } else {
-            run_trajectory(ctx.out, *solver, *command, period, seed, nullptr);
-        }
-        session.mark("trajectory");
-        if (!problem.empty()) {
-            diags.error("L040", {}, problem);
-            return session.finish_with(exit_io);
-        }
-        return session.finish(true);
-    }
-    if (!sample) {
+
+    if (target) {
         ik::IkSolution s = solver->solve(*target, seed);
         session.mark("solve");
         print_solution(ctx.out, *solver, mr->arm, s);
@@ -208,27 +227,28 @@ int run_ik(const ParsedOptions& options, CommandContext& ctx) {
         session.finish_with(exit_ok);
         return s.converged ? exit_ok : exit_not_converged;
     }
-    std::optional<std::vector<ik::Target>> targets = ik::make_targets(robot, set, error);
-    if (!targets) {
-        diags.error("L103", {}, error);
-        return session.finish(false);
-    }
-    if (auto path = options.value("dump-results")) {
-        // computed results are kept: the file grows as the targets are solved, under a
-        // temporary name that becomes `path` when the run is complete
-        std::string problem = write_file_atomically(*path, [&](std::ostream& file) {
-            file << result_file_header;
-            run_benchmark(ctx.out, *solver, set, *targets, ik::mid_limits(robot), &file);
+    std::string problem;
+    if (trajectory) {
+        problem = with_result_file(options.value("output"), [&](std::ostream* each) {
+            run_trajectory(ctx.out, *solver, *command, period, seed, each);
+        });
+        session.mark("trajectory");
+    } else {
+        std::optional<std::vector<ik::Target>> targets = ik::make_targets(robot, set, error);
+        if (!targets) {
+            diags.error("L103", {}, error);
+            return session.finish(false);
+        }
+        problem = with_result_file(options.value("dump-results"), [&](std::ostream* each) {
+            if (each) *each << result_file_header;
+            run_benchmark(ctx.out, *solver, set, *targets, ik::mid_limits(robot), each);
         });
         session.mark("benchmark");
-        if (!problem.empty()) {
-            diags.error("L040", {}, problem);
-            return session.finish_with(exit_io);
-        }
-        return session.finish(true);
     }
-    run_benchmark(ctx.out, *solver, set, *targets, ik::mid_limits(robot));
-    session.mark("benchmark");
+    if (!problem.empty()) {
+        diags.error("L040", {}, problem);
+        return session.finish_with(exit_io);
+    }
     return session.finish(true);
 }
 
