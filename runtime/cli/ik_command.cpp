@@ -71,6 +71,8 @@ bool read_settings(const ParsedOptions& options, ik::IkSettings& s, std::string&
         !real("settle-time", s.settle_time, 0) || !integer("max-attempts", s.max_attempts, 1) ||
         !integer("step-budget", s.step_budget, 1))
         return false;
+    // many queries: native code, compiled once, pays off; one query: the VM, ready at once
+    s.backend = options.has("target") ? "vm" : "auto";
     if (auto b = options.value("backend")) {
         if (*b != "vm" && *b != "jit" && *b != "tiered") {
             error = fmt::format("--backend: `{}` is not a back end (vm, jit, tiered)", *b);
@@ -301,7 +303,8 @@ Command ik_command() {
         {"step-budget", 0, "K", false, "integration steps per query (default 20000)"},
         {"solver-tolerance", 0, "E", false, "the simulator's relative tolerance (1e-5 lagrange, 1e-4 passive)"},
         {"settle-time", 0, "T", false, "passive chain: how long it runs per attempt (1 s)"},
-        {"backend", 0, "vm|jit|tiered", false, "what runs the IK model's programs (default vm)"},
+        {"backend", 0, "vm|jit|tiered", false,
+         "what runs the IK model's programs (default: vm for --target, else jit if built in)"},
         {"modify", 0, "MOD", true, "a modification of the IK model, `name = value`"},
         {"linearize", 0, "", false, "passive: print the chain's eigenvalues at the solution"},
         {"dump-results", 0, "FILE", false, "benchmark: every target and its solution, one a line"},

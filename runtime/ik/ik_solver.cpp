@@ -64,7 +64,12 @@ std::unique_ptr<IkSolver> IkSolver::create(library::Library& lib, const robot::R
                                                   std::move(*compiled), lib.sources()));
     if (!solver->find_slots(diags)) return nullptr;
     std::string error;
-    solver->loaded_ = solve::LoadedModel::load(solver->dae_, solver->compiled_, settings.backend, error);
+    // "auto": native code where it is built in (compiled once, it pays off over many queries)
+    if (settings.backend == "auto")
+        solver->loaded_ = solve::LoadedModel::load(solver->dae_, solver->compiled_, "jit", error);
+    if (!solver->loaded_)
+        solver->loaded_ = solve::LoadedModel::load(
+            solver->dae_, solver->compiled_, settings.backend == "auto" ? "vm" : settings.backend, error);
     if (!solver->loaded_) {
         diags.error("N002", {}, error);
         return nullptr;

@@ -38,7 +38,8 @@ struct IkSettings {
     /// end is polished by Newton; passive 1e-4, wide: only the steady state counts)
     double solver_tolerance = 0;
     double settle_time = 1;           ///< passive: how long the chain runs (s)
-    std::string backend = "vm";       ///< the simulator's back end for the programs
+    /// the programs' back end: "vm", "jit", "" (tiered), or "auto": jit where it is built in
+    std::string backend = "vm";
     std::uint64_t restart_seed = 1;   ///< seeds the restarts' generator of every query
     std::vector<std::string> modifications;  ///< of the IK class, e.g. `tau = 0.02`
 };
