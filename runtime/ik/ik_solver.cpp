@@ -145,7 +145,9 @@ bool IkSolver::integrate(const Eigen::Isometry3d& target, const Eigen::VectorXd&
     solve::SimulationOptions options;
     options.start_time = 0;
     options.stop_time = stop;
-    options.intervals = 1;
+    // output instants along the way: a run that fails keeps the last one it reached (for a
+    // target out of reach, the homotopy's end is the arm stretched at its boundary)
+    options.intervals = settings_.method == IkMethod::Lagrange ? 16 : 1;
     options.tolerance = solver_tolerance();
     syntax::Diagnostics quiet(sources_);
     std::vector<std::int32_t> slots = q_;
@@ -244,6 +246,10 @@ IkSolution IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorX
                     out.converged = true;
                     break;
                 }
+            } else if (path.size() > n) {
+                const std::string why = out.failure;
+                judge(target, path.head(n), out, best);  // as far as the homotopy got
+                out.failure = why;
             }
         } else {
             bool finished = integrate(target, from, settings_.settle_time,
