@@ -6,6 +6,7 @@
 
 #include "runtime/ik/ik_solver.hpp"
 
+#include <array>
 #include <iosfwd>
 #include <optional>
 #include <string>

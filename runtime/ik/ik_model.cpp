@@ -1,5 +1,7 @@
 #include "runtime/ik/ik_model.hpp"
 
+#include "runtime/robot/lbr_literals.hpp"
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -10,18 +12,9 @@ namespace lbrm::ik {
 
 namespace {
 
-/// The shortest text that reads back as the same double.
-std::string num(double x) { return fmt::format("{}", x); }
-
-std::string vec(const Eigen::Vector3d& v) {
-    return fmt::format("{{{}, {}, {}}}", num(v.x()), num(v.y()), num(v.z()));
-}
-
-/// A 3 x 3 matrix as nested braces, rows first (M[i, j] is row i, column j).
-std::string mat(const Eigen::Matrix3d& M) {
-    return fmt::format("{{{}, {}, {}}}", vec(M.row(0).transpose()), vec(M.row(1).transpose()),
-                       vec(M.row(2).transpose()));
-}
+using robot::lbr_matrix;
+using robot::lbr_number;
+using robot::lbr_vector;
 
 /// Joints without limits get none: the stops sit far outside anything the chain reaches.
 constexpr double kNoLimit = 1e3;
@@ -54,15 +47,15 @@ std::string ik_model_text(const robot::RobotDescription& robot, IkMethod method,
                           const std::string& name, const std::vector<std::string>& modifications) {
     std::vector<std::string> r, R, q_min, q_max;
     for (const robot::Joint& j : robot.joints) {
-        r.push_back(vec(j.r));
-        R.push_back(mat(j.R));
-        q_min.push_back(num(j.limits.q_min.value_or(-kNoLimit)));
-        q_max.push_back(num(j.limits.q_max.value_or(kNoLimit)));
+        r.push_back(lbr_vector(j.r));
+        R.push_back(lbr_matrix(j.R));
+        q_min.push_back(lbr_number(j.limits.q_min.value_or(-kNoLimit)));
+        q_max.push_back(lbr_number(j.limits.q_max.value_or(kNoLimit)));
     }
     std::string text = fmt::format("model {} \"the {} IK of {}\"\n", name, method_name(method),
                                    robot.name);
     text += fmt::format("  extends {}(\n    n = {},\n    r_base = {},\n    R_base = {},\n",
-                        method_class(method), robot.dof(), vec(robot.r_base), mat(robot.R_base));
+                        method_class(method), robot.dof(), lbr_vector(robot.r_base), lbr_matrix(robot.R_base));
     text += fmt::format("    r = {{{}}},\n    R = {{{}}},\n", fmt::join(r, ", "), fmt::join(R, ", "));
     text += fmt::format("    q_min = {{{}}},\n    q_max = {{{}}}", fmt::join(q_min, ", "),
                         fmt::join(q_max, ", "));

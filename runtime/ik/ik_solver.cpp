@@ -2,6 +2,7 @@
 
 #include "lang/dae/reduce.hpp"
 #include "lang/flatten/flatten.hpp"
+#include "runtime/ik/ik_targets.hpp"
 #include "runtime/solve/initialize.hpp"
 #include "runtime/solve/simulate.hpp"
 
@@ -44,9 +45,6 @@ private:
 
 constexpr int kNewtonIterations = 15;
 constexpr std::int64_t kHomotopySteps = 2000;
-
-/// One draw in [0, 1) from the top 53 bits (portable, unlike std::uniform_real_distribution).
-double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 }  // namespace
 
@@ -276,7 +274,7 @@ IkSolution IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorX
         }
         if (next_random)
             for (std::size_t j = 0; j < robot_.dof(); ++j)
-                from[static_cast<Eigen::Index>(j)] = lower_[j] + unit(rng) * (upper_[j] - lower_[j]);
+                from[static_cast<Eigen::Index>(j)] = lower_[j] + unit_draw(rng) * (upper_[j] - lower_[j]);
     }
     if (out.converged) out.failure.clear();
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

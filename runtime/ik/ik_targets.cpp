@@ -7,12 +7,6 @@
 
 namespace lbrm::ik {
 
-namespace {
-
-double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
-}  // namespace
-
 std::optional<TargetSet> parse_target_set(const std::string& name) {
     if (name == "random") return TargetSet::Random;
     if (name == "singular") return TargetSet::Singular;
@@ -92,7 +86,7 @@ std::optional<std::vector<Target>> make_targets(const robot::RobotDescription& r
         t.q.resize(static_cast<Eigen::Index>(robot.dof()));
         for (std::size_t j = 0; j < robot.dof(); ++j) {
             const auto& l = robot.joints[j].limits;
-            t.q[static_cast<Eigen::Index>(j)] = *l.q_min + unit(rng) * (*l.q_max - *l.q_min);
+            t.q[static_cast<Eigen::Index>(j)] = *l.q_min + unit_draw(rng) * (*l.q_max - *l.q_min);
         }
         if (options.set == TargetSet::Singular) t.q[options.elbow - 1] = 0;
         std::vector<Eigen::Isometry3d> frames = robot::frames(robot, t.q);

@@ -12,12 +12,19 @@
 
 #include <cstdint>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
 namespace lbrm::ik {
 
 enum class TargetSet { Random, Singular, Unreachable };
+
+/// One draw in [0, 1) from the top 53 bits (portable, unlike std::uniform_real_distribution):
+/// the targets' draws, and the IK solver's restarts.
+inline double unit_draw(std::mt19937_64& rng) {
+    return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
 
 std::optional<TargetSet> parse_target_set(const std::string& name);
 const char* target_set_name(TargetSet set);

@@ -1,5 +1,7 @@
 #include "runtime/robot/lbr_writer.hpp"
 
+#include "runtime/robot/lbr_literals.hpp"
+
 #include <fmt/format.h>
 
 #include <cctype>
@@ -11,15 +13,6 @@ namespace {
 
 constexpr double unknown_limit = 1e60;  // Modelica.Constants.inf
 
-std::string num(double x) {
-    if (x == 0) return "0";  // also for -0
-    return fmt::format("{}", x);
-}
-
-std::string vec(const Eigen::Vector3d& v) {
-    return fmt::format("{{{}, {}, {}}}", num(v.x()), num(v.y()), num(v.z()));
-}
-
 /// A rotation matrix row by row; entries below 1e-15 are rounding noise of the rpy angles a
 /// URDF gives (sin(3.1416) and the like multiplied through) and are written as 0, which moves
 /// no frame by more than 1e-15 m per metre.
@@ -27,13 +20,7 @@ std::string rotation(const Eigen::Matrix3d& M) {
     Eigen::Matrix3d clean = M;
     for (Eigen::Index i = 0; i < 9; ++i)
         if (std::abs(clean(i)) < 1e-15) clean(i) = 0;
-    return fmt::format("{{{}, {}, {}}}", vec(clean.row(0).transpose()),
-                       vec(clean.row(1).transpose()), vec(clean.row(2).transpose()));
-}
-
-std::string mat(const Eigen::Matrix3d& M) {
-    return fmt::format("{{{}, {}, {}}}", vec(M.row(0).transpose()), vec(M.row(1).transpose()),
-                       vec(M.row(2).transpose()));
+    return lbr_matrix(clean);
 }
 
 /// A comment-safe and string-safe rendering of a name from the input file.
@@ -44,7 +31,7 @@ std::string plain(const std::string& text) {
 }
 
 std::string limit_text(const std::optional<double>& v, const char* unit) {
-    return v ? fmt::format("{} {}", num(*v), unit) : "none";
+    return v ? fmt::format("{} {}", lbr_number(*v), unit) : "none";
 }
 
 /// One array parameter, an element per line: `  parameter TYPE NAME[n...] = {\n    e1,  // c1\n`.
@@ -99,15 +86,15 @@ std::optional<std::string> write_lbr_model(const RobotDescription& robot,
         tau_max(n), zeros(n, "0");
     for (std::size_t i = 0; i < n; ++i) {
         const Joint& j = robot.joints[i];
-        r[i] = vec(j.r);
+        r[i] = lbr_vector(j.r);
         R[i] = rotation(j.R);
-        m[i] = num(j.mass);
-        r_cm[i] = vec(j.r_cm);
-        I[i] = mat(j.inertia);
-        q_min[i] = num(j.limits.q_min.value_or(-unknown_limit));
-        q_max[i] = num(j.limits.q_max.value_or(unknown_limit));
-        qd_max[i] = num(j.limits.speed.value_or(unknown_limit));
-        tau_max[i] = num(j.limits.effort.value_or(unknown_limit));
+        m[i] = lbr_number(j.mass);
+        r_cm[i] = lbr_vector(j.r_cm);
+        I[i] = lbr_matrix(j.inertia);
+        q_min[i] = lbr_number(j.limits.q_min.value_or(-unknown_limit));
+        q_max[i] = lbr_number(j.limits.q_max.value_or(unknown_limit));
+        qd_max[i] = lbr_number(j.limits.speed.value_or(unknown_limit));
+        tau_max[i] = lbr_number(j.limits.effort.value_or(unknown_limit));
     }
 
     std::string out;
@@ -124,7 +111,7 @@ std::optional<std::string> write_lbr_model(const RobotDescription& robot,
     for (std::size_t i = 0; i < n; ++i) {
         const JointLimits& l = robot.joints[i].limits;
         out += fmt::format("//   {}: angle {} .. {}, speed {}, torque {}\n", joint_only[i],
-                           l.q_min ? num(*l.q_min) : "none", l.q_max ? num(*l.q_max) : "none",
+                           l.q_min ? lbr_number(*l.q_min) : "none", l.q_max ? lbr_number(*l.q_max) : "none",
                            limit_text(l.speed, "rad/s"), limit_text(l.effort, "N.m"));
     }
     std::vector<std::string> massless;
@@ -142,7 +129,7 @@ std::optional<std::string> write_lbr_model(const RobotDescription& robot,
     out += fmt::format("  parameter Integer n = {} \"number of joints\";\n", n);
     out += fmt::format("  parameter Lbrm.Units.Length r_base[3] = {} \"frame_a to joint 1's input "
                        "marker, in frame_a\";\n",
-                       vec(robot.r_base));
+                       lbr_vector(robot.r_base));
     out += fmt::format("  parameter Real R_base[3, 3] = {} \"axes of joint 1's input marker "
                        "(columns) in frame_a\";\n",
                        rotation(robot.R_base));

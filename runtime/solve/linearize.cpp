@@ -39,7 +39,7 @@ std::optional<Linearization> linearize(const dae::Dae& dae, const eval::Compiled
         to.stop_time = at;
         to.intervals = 1;
         LastFrame last;
-        SimulationResult r = simulate(dae, model, to, last, diags);
+        SimulationResult r = simulate(*m, to, last, diags);  // on the one loaded model
         if (r.status != SimulationStatus::Finished || last.values.empty()) {
             message = fmt::format("the run to t = {} did not finish: {}", at, r.message);
             return std::nullopt;
