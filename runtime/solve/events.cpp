@@ -58,12 +58,10 @@ EventHandler::EventHandler(LoadedModel& m) : m_(m) {
     for (std::size_t s = 0; s < m.dae.roles.size() && s < is_discrete.size(); ++s)
         if (m.dae.roles[s] == dae::Role::Discrete) is_discrete[s] = true;
     std::map<std::int32_t, std::vector<std::size_t>> by_clause;
-    std::size_t reinits = 1;
     for (std::size_t j = 0; j < m.model.when_branches.size(); ++j) {
         const eval::WhenBranchCode& b = m.model.when_branches[j];
         for (std::int32_t s : b.assigned) is_discrete[static_cast<std::size_t>(s)] = true;
         by_clause[b.clause].push_back(j);
-        reinits = std::max(reinits, b.reinit_states.size());
     }
     for (auto& [clause, list] : by_clause) {
         std::sort(list.begin(), list.end(), [&](std::size_t a, std::size_t b) {
@@ -75,7 +73,6 @@ EventHandler::EventHandler(LoadedModel& m) : m_(m) {
         if (is_discrete[s]) discrete_.push_back(static_cast<std::int32_t>(s));
     conditions_.assign(m.model.when_branches.size() + 1, 0.0);
     previous_.assign(m.model.when_branches.size() + 1, 0.0);
-    reinit_.assign(reinits, 0.0);
     residual_.assign(std::max<std::size_t>(m.size(), 1), 0.0);
     relations_before_.assign(static_cast<std::size_t>(m.layout.relations), 0.0);
     g_.assign(static_cast<std::size_t>(std::max(m.layout.relations, 1)), 0.0);
@@ -157,6 +154,83 @@ void EventHandler::check_terminations(std::size_t branch, EventOutcome& out) {
     }
 }
 
+bool EventHandler::run_branches(double t, double* y, double* yp, EventOutcome& out,
+                                syntax::Diagnostics& diags) {
+    // each action writes its reinit values (its program's outputs) into its own part
+    auto outputs = [&](std::size_t j) {
+        const eval::WhenBranchCode& b = m_.model.when_branches[j];
+        return std::max<std::size_t>({b.reinit_states.size(), static_cast<std::size_t>(b.actions.outputs), 1});
+    };
+    std::size_t assigned = 0, reinits = 0;
+    for (std::size_t j : firing_) {
+        assigned += m_.model.when_branches[j].assigned.size();
+        reinits += outputs(j);
+    }
+    branch_values_.resize(assigned);
+    last_values_.resize(assigned);
+    reinit_values_.resize(reinits);
+    auto gather = [&](std::vector<double>& into) {
+        std::size_t k = 0;
+        for (std::size_t j : firing_)
+            for (std::int32_t s : m_.model.when_branches[j].assigned) into[k++] = m_.slot(s);
+    };
+    auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
+        for (std::size_t k = 0; k < a.size(); ++k)
+            if (a[k] != b[k] && !(std::isnan(a[k]) && std::isnan(b[k]))) return false;
+        return true;
+    };
+    // Modelica solves the equations active at an event instant together: a branch reading a
+    // continuous variable computed from a discrete one that a firing branch assigns sees the
+    // new value. So the branches run again on the variables recomputed from what they assigned
+    // until that settles (a chain of k such dependencies takes k + 1 runs).
+    gather(last_values_);
+    const std::size_t max_runs = assigned + 2;
+    for (std::size_t run = 0;; ++run) {
+        std::size_t r = 0;
+        for (std::size_t j : firing_) {
+            m_.actions[j]->run(m_.frame.data(), nullptr, nullptr, reinit_values_.data() + r);
+            r += outputs(j);
+        }
+        gather(branch_values_);
+        if (same(branch_values_, last_values_)) break;
+        if (run + 1 == max_runs) {
+            std::string names;
+            for (std::size_t j : firing_)
+                for (std::int32_t s : m_.model.when_branches[j].assigned)
+                    names += (names.empty() ? "`" : ", `") + m_.name(s) + "`";
+            out.failed = true;
+            out.message = fmt::format("event iteration at t = {}: the when-branches firing keep "
+                                      "changing what they assign ({}) when run again on the "
+                                      "variables computed from it: an algebraic loop through "
+                                      "a when-clause", t, names);
+            const eval::WhenBranchCode& first = m_.model.when_branches[firing_.front()];
+            diags.error("N008", m_.dae.system.whens[static_cast<std::size_t>(first.clause)].span, out.message);
+            return false;
+        }
+        std::swap(last_values_, branch_values_);
+        // the mixed systems once, after the first run: their Newton moves its unknowns in the
+        // last bits each time it runs, which the exact test of settling would take for a change
+        if (run == 0 && has_algebraic_) solve_mixed(t, y, yp);
+        m_.set_flags(true, false);
+        m_.run_residual(t, y, yp, residual_.data());
+    }
+    std::size_t r = 0;
+    for (std::size_t j : firing_) {
+        const eval::WhenBranchCode& b = m_.model.when_branches[j];
+        for (std::size_t k = 0; k < b.reinit_states.size(); ++k) {
+            const std::int32_t s = b.reinit_states[k];
+            m_.slot(s) = reinit_values_[r + k];
+            std::int32_t c = m_.component_of_symbol[static_cast<std::size_t>(s)];
+            if (c >= 0) y[c] = reinit_values_[r + k];
+            out.changed = true;
+            out.reinit = true;
+        }
+        r += outputs(j);
+        check_terminations(j, out);
+    }
+    return true;
+}
+
 EventOutcome EventHandler::iterate(double t, double* y, double* yp, std::int32_t max_iterations,
                                    syntax::Diagnostics& diags) {
     EventOutcome out;
@@ -177,25 +251,16 @@ EventOutcome EventHandler::iterate(double t, double* y, double* yp, std::int32_t
         m_.set_flags(true, false);
         m_.run_residual(t, y, yp, residual_.data());
         m_.when_conditions->run(m_.frame.data(), nullptr, nullptr, conditions_.data());
-        bool fired = false;
-        for (const auto& clause : clauses_) {
-            for (std::size_t j : clause) {
-                if (conditions_[j] == 0 || previous_[j] != 0) continue;
-                const eval::WhenBranchCode& b = m_.model.when_branches[j];
-                m_.actions[j]->run(m_.frame.data(), nullptr, nullptr, reinit_.data());
-                for (std::size_t k = 0; k < b.reinit_states.size(); ++k) {
-                    std::int32_t s = b.reinit_states[k];
-                    m_.slot(s) = reinit_[k];
-                    std::int32_t c = m_.component_of_symbol[static_cast<std::size_t>(s)];
-                    if (c >= 0) y[c] = reinit_[k];
-                    out.changed = true;
-                    out.reinit = true;
+        // the first branch of each clause whose condition rose
+        firing_.clear();
+        for (const auto& clause : clauses_)
+            for (std::size_t j : clause)
+                if (conditions_[j] != 0 && previous_[j] == 0) {
+                    firing_.push_back(j);
+                    break;
                 }
-                check_terminations(j, out);
-                fired = true;
-                break;  // the first firing branch of a clause wins
-            }
-        }
+        const bool fired = !firing_.empty();
+        if (fired && !run_branches(t, y, yp, out, diags)) return out;
         std::copy(conditions_.begin(), conditions_.end(), previous_.begin());
         if (discrete_changed()) {
             out.changed = true;

@@ -58,10 +58,13 @@ private:
     /// Newton on the mixed systems' rows for their unknowns, with the relations frozen.
     bool newton(double t, double* y, double* yp);
     void check_terminations(std::size_t branch, EventOutcome& out);
+    /// Runs the branches in firing_ (with their reinits and terminations); false, with `out`
+    /// failed, if what they assign does not settle.
+    bool run_branches(double t, double* y, double* yp, EventOutcome& out, syntax::Diagnostics& diags);
 
     LoadedModel& m_;
     std::vector<std::int32_t> discrete_;  ///< symbols that change only at events
-    std::vector<double> conditions_, previous_, reinit_, residual_, relations_before_;
+    std::vector<double> conditions_, previous_, residual_, relations_before_;
     bool has_algebraic_ = false;  ///< y holds algebraic tearing variables
     std::vector<double> matrix_, step_, f_shifted_, g_;
     std::vector<double> band_saved_;  ///< the relations' noise bands while exact signs are taken
@@ -74,6 +77,8 @@ private:
     std::vector<std::int32_t> rows_, pivot_;  ///< their rows of F
     /// when-branch indices by clause, in branch order
     std::vector<std::vector<std::size_t>> clauses_;
+    std::vector<std::size_t> firing_;  ///< branches firing at this event iteration
+    std::vector<double> branch_values_, last_values_, reinit_values_;
 };
 
 }  // namespace lbrm::solve
