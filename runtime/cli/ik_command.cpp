@@ -125,21 +125,37 @@ std::optional<Eigen::Isometry3d> read_target(const ParsedOptions& options, std::
     return target;
 }
 
-/// Tracking with the Lagrange method: a posture criterion about the start (the seed) keeps the
-/// arm from drifting along its self-motion from sample to sample (--posture-weight).
-bool add_posture_criterion(const ParsedOptions& options, const Eigen::VectorXd& seed,
-                           ik::IkSettings& settings, std::string& error) {
-    double weight = 1e-2;
-    if (auto text = options.value("posture-weight")) {
-        auto v = parse_value<double>(*text);
-        if (!v || *v < 0) return error = fmt::format("--posture-weight: `{}` is not a number >= 0", *text), false;
-        weight = *v;
-    }
+/// Tracking with the Lagrange method (Lbrm.IK.LagrangeFromSeed): a posture criterion about the
+/// start (the seed) keeps the arm from drifting along its self-motion from sample to sample
+/// (--posture-weight); the sampled joint-speed and joint-acceleration criteria (--speed-weight,
+/// --acceleration-weight, with T_s the sampling period) smooth its motion. Each weight W makes
+/// the criterion's matrix W * identity(n).
+bool add_online_criteria(const ParsedOptions& options, const Eigen::VectorXd& seed, double period,
+                         ik::IkSettings& settings, std::string& error) {
+    auto weight = [&](const char* name, double& into) {
+        if (auto text = options.value(name)) {
+            auto v = parse_value<double>(*text);
+            if (!v || *v < 0) return error = fmt::format("--{}: `{}` is not a number >= 0", name, *text), false;
+            into = *v;
+        }
+        return true;
+    };
+    double posture = 1e-2, speed = 0, acceleration = 0;
+    if (!weight("posture-weight", posture) || !weight("speed-weight", speed) ||
+        !weight("acceleration-weight", acceleration))
+        return false;
     std::string q;
     for (Eigen::Index j = 0; j < seed.size(); ++j) q += fmt::format("{}{}", j ? ", " : "", seed[j]);
-    settings.modifications.insert(settings.modifications.begin(),
-                                  {fmt::format("q_posture = {{{}}}", q),
-                                   fmt::format("P_posture = {} * identity({})", weight, seed.size())});
+    std::vector<std::string> criteria = {fmt::format("q_posture = {{{}}}", q),
+                                         fmt::format("P_posture = {} * identity({})", posture, seed.size())};
+    // the model as before unless asked: the sampled criteria's defaults are zero weights
+    if (options.has("speed-weight"))
+        criteria.push_back(fmt::format("P_qd = {} * identity({})", speed, seed.size()));
+    if (options.has("acceleration-weight"))
+        criteria.push_back(fmt::format("P_qdd = {} * identity({})", acceleration, seed.size()));
+    if (options.has("speed-weight") || options.has("acceleration-weight"))
+        criteria.push_back(fmt::format("T_s = {}", period));
+    settings.modifications.insert(settings.modifications.begin(), criteria.begin(), criteria.end());
     return true;
 }
 
@@ -193,8 +209,9 @@ int run_ik(const ParsedOptions& options, CommandContext& ctx) {
                                                 : "goes with --trajectory"));
         period = *v;
     }
-    if (options.has("posture-weight") && !(trajectory && settings.method == ik::IkMethod::Lagrange))
-        return usage("--posture-weight goes with --trajectory and the Lagrange method");
+    for (const char* name : {"posture-weight", "speed-weight", "acceleration-weight"})
+        if (options.has(name) && !(trajectory && settings.method == ik::IkMethod::Lagrange))
+            return usage(fmt::format("--{} goes with --trajectory and the Lagrange method", name));
     std::optional<PoseCommand> command;
     if (trajectory && !(command = read_pose_command(*options.value("trajectory"), error)))
         return usage("--trajectory: " + error);
@@ -214,7 +231,7 @@ int run_ik(const ParsedOptions& options, CommandContext& ctx) {
         seed = *q;
     }
     if (trajectory && settings.method == ik::IkMethod::Lagrange &&
-        !add_posture_criterion(options, seed, settings, error))
+        !add_online_criteria(options, seed, period, settings, error))
         return usage(error);
     std::unique_ptr<ik::IkSolver> solver = ik::IkSolver::create(session.library(), robot, settings, diags);
     session.mark("compile");
@@ -281,8 +298,14 @@ Command ik_command() {
         "            (1.5) from the shoulder and also prints the distance left.\n"
         "  --trajectory  a pose command (CSV rows t,x,y,z,roll,pitch,yaw) sampled every\n"
         "            --sample-period (1 ms), each sample solved from the last solution as a\n"
-        "            controller does; prints the IK time per sample and a last line\n"
-        "            `ik-online: samples=... mean_us=...`; -o FILE writes the joint angles.\n"
+        "            controller does; prints the IK time per sample, the joint motion (RMS\n"
+        "            of the sampled speed and acceleration) and a last line `ik-online:\n"
+        "            samples=... mean_us=... max_error=... rms_qd=... rms_qdd=...`; -o FILE\n"
+        "            writes the joint angles. Lagrange: --posture-weight pulls to the seed's\n"
+        "            posture; --speed-weight W and --acceleration-weight W add the sampled\n"
+        "            criteria qd' W qd and qdd' W qdd (qd = (q - q_last) / T,\n"
+        "            qdd = (q - 2 q_last + q_last2) / T^2, T the --sample-period; the\n"
+        "            criterion (q - q_last)' (q - q_last) is always there: W = T^2 matches it).\n"
         "A query that misses is retried from joint vectors drawn within the limits, up to\n"
         "--max-attempts runs or --step-budget integration steps; the same query always gives\n"
         "the same result. --modify changes the IK model (e.g. `--modify tau=0.02` for the\n"
@@ -311,6 +334,9 @@ Command ik_command() {
         {"trajectory", 0, "FILE", false, "solve a pose command (CSV t,x,y,z,roll,pitch,yaw) online"},
         {"sample-period", 0, "T", false, "trajectory: the sampling period (default 0.001 s)"},
         {"posture-weight", 0, "W", false, "trajectory: weight of the pull to the seed's posture (0.01)"},
+        {"speed-weight", 0, "W", false, "trajectory: weight of the sampled joint-speed criterion (0)"},
+        {"acceleration-weight", 0, "W", false,
+         "trajectory: weight of the sampled joint-acceleration criterion (0)"},
         {"output", 'o', "FILE", false, "trajectory: the joint angles of every sample (CSV)"},
         arm_option(),
     };

@@ -3,6 +3,7 @@
 #include "runtime/cli/sample_statistics.hpp"
 #include "runtime/ik/pose_error.hpp"
 
+#include <Eigen/SVD>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -87,6 +88,58 @@ std::array<double, 6> pose_at(const PoseCommand& c, double t) {
     return p;
 }
 
+namespace {
+
+/// The projector onto the null space of the flange's Jacobian at q (by differences: the
+/// self-motion's direction needs no more accuracy than that).
+Eigen::MatrixXd null_space_projector(const robot::RobotDescription& robot, const Eigen::VectorXd& q) {
+    const Eigen::Index n = q.size();
+    const Eigen::Isometry3d at = robot::forward_kinematics(robot, q);
+    Eigen::MatrixXd J(6, n);
+    constexpr double h = 1e-7;
+    for (Eigen::Index j = 0; j < n; ++j) {
+        Eigen::VectorXd moved = q;
+        moved[j] += h;
+        J.col(j) = ik::pose_error(robot::forward_kinematics(robot, moved), at) / h;
+    }
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
+    Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, n);
+    const Eigen::VectorXd& sigma = svd.singularValues();
+    for (Eigen::Index j = 0; j < n; ++j)
+        if (j >= sigma.size() || sigma[j] < 1e-9 * sigma[0])
+            P += svd.matrixV().col(j) * svd.matrixV().col(j).transpose();
+    return P;
+}
+
+}  // namespace
+
+JointMotion joint_motion(const robot::RobotDescription& robot, const std::vector<Eigen::VectorXd>& q,
+                         double period) {
+    JointMotion m;
+    double speed2 = 0, acceleration2 = 0, self_speed2 = 0, self_acceleration2 = 0;
+    for (std::size_t k = 1; k < q.size(); ++k) {
+        const Eigen::MatrixXd N = null_space_projector(robot, q[k - 1]);
+        const Eigen::VectorXd qd = (q[k] - q[k - 1]) / period;
+        speed2 += qd.squaredNorm();
+        self_speed2 += (N * qd).squaredNorm();
+        m.max_speed = std::max(m.max_speed, qd.cwiseAbs().maxCoeff());
+        if (k < 2) continue;
+        const Eigen::VectorXd qdd = (q[k] - 2 * q[k - 1] + q[k - 2]) / (period * period);
+        acceleration2 += qdd.squaredNorm();
+        self_acceleration2 += (N * qdd).squaredNorm();
+        m.max_acceleration = std::max(m.max_acceleration, qdd.cwiseAbs().maxCoeff());
+    }
+    if (q.size() > 1) {
+        m.rms_speed = std::sqrt(speed2 / static_cast<double>(q.size() - 1));
+        m.rms_self_speed = std::sqrt(self_speed2 / static_cast<double>(q.size() - 1));
+    }
+    if (q.size() > 2) {
+        m.rms_acceleration = std::sqrt(acceleration2 / static_cast<double>(q.size() - 2));
+        m.rms_self_acceleration = std::sqrt(self_acceleration2 / static_cast<double>(q.size() - 2));
+    }
+    return m;
+}
+
 void run_trajectory(std::ostream& out, ik::IkSolver& solver, const PoseCommand& command,
                     double period, const Eigen::VectorXd& seed, std::ostream* each) {
     const auto samples =
@@ -95,6 +148,9 @@ void run_trajectory(std::ostream& out, ik::IkSolver& solver, const PoseCommand& 
     std::int64_t converged = 0, newton = 0, steps = 0, attempts = 0;
     double worst = 0;
     Eigen::VectorXd q = seed;
+    ik::IkHistory history{seed, seed};
+    std::vector<Eigen::VectorXd> solutions;
+    solutions.reserve(static_cast<std::size_t>(samples));
     if (each) {
         *each << "time";
         for (std::size_t j = 1; j <= solver.robot().dof(); ++j) *each << ",q" << j;
@@ -106,7 +162,7 @@ void run_trajectory(std::ostream& out, ik::IkSolver& solver, const PoseCommand& 
         Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
         target.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
         target.linear() = ik::roll_pitch_yaw(p[3], p[4], p[5]);
-        ik::IkSolution s = solver.solve(target, q);
+        ik::IkSolution s = solver.solve(target, q, &history);
         us.push_back(s.seconds * 1e6);
         newton += s.newton_iterations;
         steps += s.steps;
@@ -114,6 +170,9 @@ void run_trajectory(std::ostream& out, ik::IkSolver& solver, const PoseCommand& 
         if (s.converged) ++converged;
         worst = std::max(worst, s.error.cwiseAbs().maxCoeff());
         q = s.q;
+        history.before_last = history.last;
+        history.last = q;
+        solutions.push_back(q);
         if (each) {
             std::string row = fmt::format("{:.17g}", t);
             for (Eigen::Index j = 0; j < q.size(); ++j) row += fmt::format(",{:.17g}", q[j]);
@@ -122,6 +181,7 @@ void run_trajectory(std::ostream& out, ik::IkSolver& solver, const PoseCommand& 
     }
     const auto n = static_cast<double>(samples);
     const double mean_us = mean(us);
+    const JointMotion motion = joint_motion(solver.robot(), solutions, period);
     out << fmt::format("ik online: {}, {} samples every {:g} s, {} method, each from the last "
                        "solution\n",
                        solver.robot().name, samples, period, ik::method_name(solver.settings().method));
@@ -134,10 +194,20 @@ void run_trajectory(std::ostream& out, ik::IkSolver& solver, const PoseCommand& 
                        "attempts (means)\n",
                        static_cast<double>(newton) / n, static_cast<double>(steps) / n,
                        static_cast<double>(attempts) / n);
+    out << fmt::format("joint motion (sampled): speed RMS {:.4g} rad/s, max {:.4g} rad/s; "
+                       "acceleration RMS {:.4g} rad/s^2, max {:.4g} rad/s^2\n",
+                       motion.rms_speed, motion.max_speed, motion.rms_acceleration,
+                       motion.max_acceleration);
+    out << fmt::format("self-motion (the null space's part): speed RMS {:.4g} rad/s, "
+                       "acceleration RMS {:.4g} rad/s^2\n",
+                       motion.rms_self_speed, motion.rms_self_acceleration);
     out << fmt::format("ik-online: samples={} converged={} mean_us={:.4g} median_us={:.4g} "
-                       "p95_us={:.4g} max_us={:.4g} mean_newton={:.3g}\n",
+                       "p95_us={:.4g} max_us={:.4g} mean_newton={:.3g} max_error={:.3g} "
+                       "rms_qd={:.4g} rms_qdd={:.4g} rms_self_qd={:.4g} rms_self_qdd={:.4g}\n",
                        samples, converged, mean_us, percentile(us, 0.5), percentile(us, 0.95),
-                       percentile(us, 1.0), static_cast<double>(newton) / n);
+                       percentile(us, 1.0), static_cast<double>(newton) / n, worst,
+                       motion.rms_speed, motion.rms_acceleration, motion.rms_self_speed,
+                       motion.rms_self_acceleration);
 }
 
 }  // namespace lbrm::cli

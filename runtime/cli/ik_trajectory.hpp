@@ -1,7 +1,9 @@
 // `lbrm ik --trajectory FILE`: the IK as a controller runs it, a pose command sampled at a
 // fixed period, each sample solved from the previous sample's solution (so the Lagrange
-// criterion (q - q_seed)' P_q (q - q_seed) is the joint-speed criterion in sampled form). Reports
-// the cost per sample.
+// criterion (q - q_seed)' P_q (q - q_seed) is a joint-speed criterion in sampled form), with the
+// solutions of the last two samples as the history of the sampled joint-speed and
+// joint-acceleration criteria (P_qd, P_qdd). Reports the cost per sample and the sampled joint
+// motion.
 #pragma once
 
 #include "runtime/ik/ik_solver.hpp"
@@ -27,8 +29,21 @@ std::optional<PoseCommand> read_pose_command(const std::string& path, std::strin
 /// The command linearly interpolated at t (held beyond its ends).
 std::array<double, 6> pose_at(const PoseCommand& command, double t);
 
+/// The sampled joint motion of a run: qd_k = (q_k - q_k-1) / T, qdd_k = (q_k - 2 q_k-1 + q_k-2)
+/// / T^2 over the solutions (from the second, the third): the RMS of their Euclidean norms and
+/// their largest components; and the RMS of their self-motion parts, projected onto the null
+/// space of the flange's Jacobian at q_k-1 (the part the pose command leaves to the criteria:
+/// the rest follows the command). Zeros for too short a run.
+struct JointMotion {
+    double rms_speed = 0, max_speed = 0, rms_acceleration = 0, max_acceleration = 0;
+    double rms_self_speed = 0, rms_self_acceleration = 0;
+};
+JointMotion joint_motion(const robot::RobotDescription& robot, const std::vector<Eigen::VectorXd>& q,
+                         double period);
+
 /// Solves the command at every multiple of `period` from its first time to its last, starting
-/// from `seed`; prints the statistics and a last `ik-online:` line; each sample's joint angles
+/// from `seed` (at rest there: the first history), each sample with the last two solutions as
+/// its history; prints the statistics and a last `ik-online:` line; each sample's joint angles
 /// go to `each` (if given) as CSV rows `time,q1,...,converged`.
 void run_trajectory(std::ostream& out, ik::IkSolver& solver, const PoseCommand& command,
                     double period, const Eigen::VectorXd& seed, std::ostream* each);

@@ -111,6 +111,19 @@ bool IkSolver::find_slots(syntax::Diagnostics& diags) {
     }
     if (settings_.method == IkMethod::Lagrange)
         for (int i = 1; i <= 6; ++i) find(fmt::format("lambda[{}]", i), lambda_);
+    // the sampled criteria's history, where the model has it (all of it or none)
+    std::vector<std::int32_t> last, last2;
+    for (std::size_t i = 1; i <= robot_.dof(); ++i) {
+        auto a = by_name.find(fmt::format("q_history[1,{}]", i));
+        auto b = by_name.find(fmt::format("q_history[2,{}]", i));
+        if (a == by_name.end() || b == by_name.end()) break;
+        last.push_back(a->second);
+        last2.push_back(b->second);
+    }
+    if (last.size() == robot_.dof()) {
+        q_last_ = std::move(last);
+        q_last2_ = std::move(last2);
+    }
     return ok;
 }
 
@@ -120,7 +133,18 @@ void IkSolver::set_slot(std::int32_t slot, double value) {
     f[static_cast<std::size_t>(compiled_.layout.pre + slot)] = value;
 }
 
-void IkSolver::set_query(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed) {
+void IkSolver::keep_history(const Eigen::VectorXd& seed, const IkHistory* history) {
+    history_.last = history ? history->last : seed;
+    history_.before_last = history ? history->before_last : seed;
+}
+
+void IkSolver::set_query(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed,
+                         const IkHistory* history) {
+    keep_history(seed, history);
+    set_inputs(target, seed);
+}
+
+void IkSolver::set_inputs(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed) {
     for (int i = 0; i < 3; ++i) set_slot(p_target_[static_cast<std::size_t>(i)], target.translation()[i]);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
@@ -128,6 +152,10 @@ void IkSolver::set_query(const Eigen::Isometry3d& target, const Eigen::VectorXd&
     for (std::size_t i = 0; i < robot_.dof(); ++i) {
         set_slot(q_seed_[i], seed[static_cast<Eigen::Index>(i)]);
         set_slot(q_[i], seed[static_cast<Eigen::Index>(i)]);  // where Newton starts
+    }
+    for (std::size_t i = 0; i < q_last_.size(); ++i) {
+        set_slot(q_last_[i], history_.last[static_cast<Eigen::Index>(i)]);
+        set_slot(q_last2_[i], history_.before_last[static_cast<Eigen::Index>(i)]);
     }
 }
 
@@ -139,7 +167,7 @@ double IkSolver::solver_tolerance() const {
 bool IkSolver::integrate(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed,
                          double stop, std::int64_t steps_left, IkSolution& out,
                          Eigen::VectorXd& q) {
-    set_query(target, seed);
+    set_inputs(target, seed);
     solve::SimulationOptions options;
     options.start_time = 0;
     options.stop_time = stop;
@@ -168,7 +196,7 @@ bool IkSolver::integrate(const Eigen::Isometry3d& target, const Eigen::VectorXd&
 bool IkSolver::newton(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed,
                       const Eigen::VectorXd& start, const Eigen::VectorXd* lambda, IkSolution& out,
                       Eigen::VectorXd& q) {
-    set_query(target, seed);
+    set_inputs(target, seed);
     for (std::size_t i = 0; i < q_.size(); ++i) set_slot(q_[i], start[static_cast<Eigen::Index>(i)]);
     for (std::size_t i = 0; i < lambda_.size(); ++i)
         set_slot(lambda_[i], lambda ? (*lambda)[static_cast<Eigen::Index>(i)] : 0.0);
@@ -216,8 +244,10 @@ bool IkSolver::judge(const Eigen::Isometry3d& target, const Eigen::VectorXd& q, 
     return false;
 }
 
-IkSolution IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed) {
+IkSolution IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed,
+                           const IkHistory* history) {
     const auto start = std::chrono::steady_clock::now();
+    keep_history(seed, history);
     IkSolution out;
     double best = std::numeric_limits<double>::infinity();
     // the answer until an attempt does better: the seed itself

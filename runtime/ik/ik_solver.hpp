@@ -55,6 +55,13 @@ struct IkSolution {
     std::string failure;        ///< why the last failed attempt failed (empty if none failed)
 };
 
+/// The solutions of the last two samples of an IK solved once a sample: the input q_history of
+/// Lbrm.IK.LagrangeFromSeed, q_last and q_last2 of its sampled joint-speed and
+/// joint-acceleration criteria (Lbrm.IK.SampledCriteria).
+struct IkHistory {
+    Eigen::VectorXd last, before_last;  ///< each with one angle a joint
+};
+
 class IkSolver {
 public:
     /// Adds the IK model of `robot` to `lib` (which holds the stdlib) under `class_name` and
@@ -63,15 +70,21 @@ public:
                                             const IkSettings& settings, syntax::Diagnostics& diags,
                                             const std::string& class_name = "__lbrm_ik");
 
-    IkSolution solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed);
+    /// Solves one query. `history` sets q_history where the model has it; without one both of
+    /// its rows are the seed (the arm at rest there). Restarts keep the query's history.
+    IkSolution solve(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed,
+                     const IkHistory* history = nullptr);
 
     const robot::RobotDescription& robot() const { return robot_; }
     const IkSettings& settings() const { return settings_; }
     const dae::Dae& dae() const { return dae_; }
     /// The compiled model with the inputs of the last query set (for lbrm ik --linearize).
     const eval::CompiledModel& compiled() const { return compiled_; }
-    /// Sets the inputs (and start values) for a query from `seed`.
-    void set_query(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed);
+    /// Sets the inputs (and start values) for a query from `seed` (and `history`, as solve).
+    void set_query(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed,
+                   const IkHistory* history = nullptr);
+    /// Whether the model has the input q_history a history sets.
+    bool has_history() const { return !q_last_.empty(); }
 
 private:
     double solver_tolerance() const;
@@ -79,6 +92,10 @@ private:
              eval::CompiledModel compiled, const syntax::SourceManager& sources);
     bool find_slots(syntax::Diagnostics& diags);
     void set_slot(std::int32_t slot, double value);
+    /// Keeps the query's history (the seed's when none is given) for set_inputs.
+    void keep_history(const Eigen::VectorXd& seed, const IkHistory* history);
+    /// Sets the inputs for an attempt from `seed` (a restart's draw) and the kept history.
+    void set_inputs(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed);
     /// A simulation from `seed` over [0, stop]; false if it failed (with out.failure set).
     bool integrate(const Eigen::Isometry3d& target, const Eigen::VectorXd& seed, double stop,
                    std::int64_t steps_left, IkSolution& out, Eigen::VectorXd& q);
@@ -99,6 +116,8 @@ private:
     std::unique_ptr<solve::LoadedModel> loaded_;  ///< on its back end once, for every query
     std::vector<std::int32_t> p_target_, T_target_, q_seed_, q_;  ///< symbol slots
     std::vector<std::int32_t> lambda_;  ///< Lagrange multipliers (lagrange only)
+    std::vector<std::int32_t> q_last_, q_last2_;  ///< q_history's rows (empty if none)
+    IkHistory history_;  ///< of the query being solved
     std::vector<double> lower_, upper_;  ///< where restarts are drawn
 };
 

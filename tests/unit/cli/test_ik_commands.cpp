@@ -256,6 +256,79 @@ TEST_CASE("lbrm ik --trajectory: every sample converges from the last one, and -
         for (int j = 1; j <= 7; ++j) CHECK(std::abs(rows[k][j] - rows[k - 1][j]) < 0.05);
 }
 
+/// The number after `key=` on the `ik-online:` line of `text` (NaN if there is none).
+double online_field(const std::string& text, const std::string& key) {
+    std::size_t line = text.find("ik-online:");
+    if (line == std::string::npos) return std::nan("");
+    std::size_t pos = text.find(" " + key + "=", line);
+    if (pos == std::string::npos || pos > text.find('\n', line)) return std::nan("");
+    return std::stod(text.substr(pos + key.size() + 2));
+}
+
+TEST_CASE("lbrm ik --trajectory: the sampled speed and acceleration criteria calm the self-motion") {
+    lbrm::test::TempDir dir("ik_criteria");
+    const std::string command = dir.write("command.csv",
+                                          "time,x,y,z,roll,pitch,yaw\n"
+                                          "0,0.21033998820976718,0,1.0090787294275987,0,0.3,0\n"
+                                          "0.2,0.21033998820976718,0.05,1.0090787294275987,0,0.3,0.1\n");
+    const std::string lbr3 = LBRM_SOURCE_DIR "/examples/lbr3/Lbr3Symmetric.lbr";
+    auto online = [&](const std::vector<std::string>& more, const std::string& out) {
+        std::vector<std::string> args = {"ik", lbr3, "--trajectory", command, "--sample-period", "0.01",
+                                         "--seed", "0,0.3,0,-1.2,0,0.6,0", "-o", (dir.path / out).string()};
+        args.insert(args.end(), more.begin(), more.end());
+        Run r = run(args);
+        CAPTURE(r.out);
+        CAPTURE(r.err);
+        REQUIRE(r.code == exit_ok);
+        CHECK(online_field(r.out, "converged") == 21);
+        CHECK(online_field(r.out, "max_error") < 1e-9);
+        return r.out;
+    };
+    auto file = [&](const std::string& name) {
+        std::ifstream in(dir.path / name);
+        std::stringstream all;
+        all << in.rdbuf();
+        return all.str();
+    };
+    const std::string none = online({}, "none.csv");
+    // zero weights: the same joint angles to the last bit as without the options
+    online({"--speed-weight", "0", "--acceleration-weight", "0"}, "zero.csv");
+    CHECK(file("none.csv").size() > 1000);
+    CHECK(file("zero.csv") == file("none.csv"));
+    // the printed RMS speed is that of the solutions written (rows: time, q1..q7, converged)
+    {
+        std::istringstream rows(file("none.csv"));
+        std::string line;
+        std::getline(rows, line);
+        std::vector<std::vector<double>> q;
+        while (std::getline(rows, line)) {
+            std::vector<double> row;
+            std::istringstream cells(line);
+            std::string cell;
+            while (std::getline(cells, cell, ',')) row.push_back(std::stod(cell));
+            q.emplace_back(row.begin() + 1, row.begin() + 8);
+        }
+        REQUIRE(q.size() == 21);
+        double sum = 0;
+        for (std::size_t k = 1; k < q.size(); ++k)
+            for (std::size_t j = 0; j < 7; ++j) sum += std::pow((q[k][j] - q[k - 1][j]) / 0.01, 2);
+        CHECK(online_field(none, "rms_qd") == doctest::Approx(std::sqrt(sum / 20)).epsilon(1e-3));
+    }
+    // the pose command fixes six of the seven joint speeds: the criteria act on the self-motion
+    // (W = T^2 = 1e-4 would match the always-present pull to the last solution; W = T^4 for the
+    // acceleration)
+    const std::string speed = online({"--speed-weight", "1e-2"}, "speed.csv");
+    const std::string acceleration = online({"--acceleration-weight", "1e-6"}, "acceleration.csv");
+    CAPTURE(none);
+    CAPTURE(speed);
+    CAPTURE(acceleration);
+    CHECK(online_field(speed, "rms_self_qd") < 0.75 * online_field(none, "rms_self_qd"));
+    CHECK(online_field(acceleration, "rms_self_qdd") < 0.2 * online_field(none, "rms_self_qdd"));
+    // the whole motion follows the command: within a few percent of the run without criteria
+    CHECK(online_field(acceleration, "rms_qd") == doctest::Approx(online_field(none, "rms_qd")).epsilon(0.02));
+    CHECK(file("acceleration.csv") != file("none.csv"));
+}
+
 TEST_CASE("lbrm ik and lbrm linearize: refusals and their codes") {
     lbrm::test::TempDir dir("ik_cli");
     auto refused = [](const std::vector<std::string>& args, const std::string& code, int exit) {
@@ -283,6 +356,10 @@ TEST_CASE("lbrm ik and lbrm linearize: refusals and their codes") {
     refused({"ik", iiwa, "--trajectory", (dir.path / "none.csv").string()}, "L101", exit_usage);
     refused({"ik", iiwa, "--target", t, "--sample-period", "0.01"}, "L101", exit_usage);
     refused({"ik", iiwa, "--target", t, "--posture-weight", "1"}, "L101", exit_usage);
+    CHECK(contains(refused({"ik", iiwa, "--target", t, "--speed-weight", "1"}, "L101", exit_usage),
+                   "--speed-weight goes with --trajectory"));
+    CHECK(contains(refused({"ik", iiwa, "--sample", "2", "--acceleration-weight", "1"}, "L101", exit_usage),
+                   "--acceleration-weight goes with --trajectory"));
     {
         const std::string bad = (dir.path / "bad.csv").string();
         std::ofstream(bad) << "t,x,y,z,roll,pitch,yaw\n0,1,2,3,0,0,0\n0.1,1,2\n";
@@ -291,6 +368,15 @@ TEST_CASE("lbrm ik and lbrm linearize: refusals and their codes") {
         std::ofstream(bad) << "0,1,2,3,0,0,0\n0,1,2,3,0,0,0\n";
         CHECK(contains(refused({"ik", iiwa, "--trajectory", bad}, "L101", exit_usage),
                        "bad.csv:2: time 0 does not increase"));
+        std::ofstream(bad) << "0,1,2,3,0,0,0\n0.1,1,2,3,0,0,0\n";
+        CHECK(contains(refused({"ik", iiwa, "--trajectory", bad, "--speed-weight", "-1"}, "L101", exit_usage),
+                       "--speed-weight: `-1` is not a number >= 0"));
+        CHECK(contains(refused({"ik", iiwa, "--trajectory", bad, "--acceleration-weight", "x"}, "L101",
+                               exit_usage),
+                       "--acceleration-weight: `x` is not a number >= 0"));
+        refused({"ik", iiwa, "--trajectory", bad, "--acceleration-weight", "inf"}, "L101", exit_usage);
+        refused({"ik", iiwa, "--trajectory", bad, "--method", "passive", "--speed-weight", "1"}, "L101",
+                exit_usage);
     }
     CHECK(contains(refused({"ik", iiwa, "--target", t, "--linearize"}, "L101", exit_model),
                    "--method passive"));
