@@ -175,6 +175,7 @@ public:
 private:
     NodeId builtin(const flat::Expr& e);
     NodeId der(const flat::Expr& e);
+    NodeId gradient(const flat::Expr& e);
     NodeId index(const flat::Expr& e);
     NodeId constant_of(const expr::Value& v, syntax::Span span);
     bool call_arguments(const flat::Expr& call, std::vector<NodeId>& out);

@@ -34,6 +34,7 @@ const std::vector<Entry>& table() {
         {Builtin::Homotopy, "homotopy", {"actual", "simplified"}},
         {Builtin::Delay, "delay", {"expr", "delayTime", "delayMax"}},
         {Builtin::Cardinality, "cardinality", {"c"}},
+        {Builtin::Gradient, "gradient", {"f", "x"}},
         {Builtin::Sin, "sin", {"u"}},
         {Builtin::Cos, "cos", {"u"}},
         {Builtin::Tan, "tan", {"u"}},
@@ -128,7 +129,8 @@ bool is_dynamic_builtin(Builtin b) {
     case Builtin::Sample:
     case Builtin::Reinit:
     case Builtin::Delay:
-    case Builtin::Cardinality: return true;
+    case Builtin::Cardinality:
+    case Builtin::Gradient: return true;
     default: return false;
     }
 }

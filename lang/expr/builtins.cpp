@@ -101,6 +101,7 @@ std::optional<Value> Evaluator::builtin(const Expr& e) {
     case Builtin::Reinit:
     case Builtin::Delay:
     case Builtin::Cardinality:
+    case Builtin::Gradient:
         error("S220", e.span, fmt::format("`{}` is not a compile-time constant", name));
         return std::nullopt;
     case Builtin::NoEvent:

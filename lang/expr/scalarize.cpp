@@ -783,6 +783,21 @@ std::optional<Shaped> Scalarizer::builtin(const Expr& e) {
     case Builtin::RealOf:
         if (args.size() != 1) break;
         return each(0, [&](const ExprPtr& x) { return call(b, {x}, e.span); });
+    case Builtin::Gradient: {  // gradient(f, x[i]) for each element of x, f as a scalar
+        if (args.size() != 2) break;
+        auto f = arg(0);
+        if (!f) return std::nullopt;
+        if (!f->is_scalar()) return none("S203", e.span, "`gradient` needs a scalar expression `f`");
+        const ExprPtr scalar_f = f->elems[0];
+        auto x = arg(1);
+        if (!x) return std::nullopt;
+        for (const ExprPtr& xi : x->elems)  // (once for the array, rather than per element later)
+            if (xi->kind != ExprKind::Var)
+                return none("R008", args[1]->span, "`gradient(f, x)` needs a variable x (or an array of "
+                                                   "variables), not a parameter or an expression");
+        for (ExprPtr& xi : x->elems) xi = call(b, {scalar_f, xi}, e.span);
+        return x;
+    }
     case Builtin::Smooth:
         if (args.size() != 2) break;
         return each(1, [&](const ExprPtr& x) { return call(b, {args[0], x}, e.span); });

@@ -740,6 +740,11 @@ std::optional<ExprType> Typer::builtin(const Expr& e) {
     case Builtin::Cardinality:
         if (!count(1, 1)) return std::nullopt;
         return ExprType::integer();
+    case Builtin::Gradient:  // the shape of x: one partial derivative per element
+        if (!count(2, 2)) return std::nullopt;
+        if (!numeric_scalar(0)) return need(0, "a scalar expression `f`");
+        if (t[1]->scalar != ScalarType::Real) return need(1, "a Real variable or array of variables `x`");
+        return ExprType::real(t[1]->dims);
 
     case Builtin::Sin:
     case Builtin::Cos:

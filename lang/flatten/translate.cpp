@@ -714,6 +714,12 @@ flat::ExprPtr Flattener::translate_call(const ast::Expr& e, TranslateCtx& ctx) {
             tree.report_unknown("S003", "function", nm, ctx.env.cls, true);
             return nullptr;
         }
+        if (*b == flat::Builtin::Gradient && ctx.fn) {
+            diags.error("S001", e.span, "unsupported: `gradient` in a function (the compiler "
+                                        "differentiates equations, not algorithms): write the "
+                                        "derivative out, or move the criterion into an equation");
+            return nullptr;
+        }
         if (!e.iterators.empty()) {
             // reduction or comprehension-like call: sum(e for i in r)
             flat::Builtin rb = *b;
