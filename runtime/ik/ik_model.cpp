@@ -22,17 +22,28 @@ constexpr double kNoLimit = 1e3;
 }  // namespace
 
 const char* method_name(IkMethod method) {
-    return method == IkMethod::Lagrange ? "lagrange" : "passive";
+    switch (method) {
+    case IkMethod::Lagrange: return "lagrange";
+    case IkMethod::Passive: return "passive";
+    case IkMethod::PassiveBodies: return "passive-bodies";
+    }
+    return "?";
 }
 
 std::optional<IkMethod> parse_method(const std::string& name) {
     if (name == "lagrange") return IkMethod::Lagrange;
     if (name == "passive") return IkMethod::Passive;
+    if (name == "passive-bodies") return IkMethod::PassiveBodies;
     return std::nullopt;
 }
 
 const char* method_class(IkMethod method) {
-    return method == IkMethod::Lagrange ? "Lbrm.IK.LagrangeFromSeed" : "Lbrm.IK.PassiveChain";
+    switch (method) {
+    case IkMethod::Lagrange: return "Lbrm.IK.LagrangeFromSeed";
+    case IkMethod::Passive: return "Lbrm.IK.PassiveChain";
+    case IkMethod::PassiveBodies: return "Lbrm.IK.PassiveBodyChain";
+    }
+    return "?";
 }
 
 double lower_limit(const robot::Joint& joint) {
@@ -45,10 +56,13 @@ double upper_limit(const robot::Joint& joint) {
 
 std::string ik_model_text(const robot::RobotDescription& robot, IkMethod method,
                           const std::string& name, const std::vector<std::string>& modifications) {
-    std::vector<std::string> r, R, q_min, q_max;
+    std::vector<std::string> r, R, q_min, q_max, mass, r_cm, inertia;
     for (const robot::Joint& j : robot.joints) {
         r.push_back(lbr_vector(j.r));
         R.push_back(lbr_matrix(j.R));
+        mass.push_back(lbr_number(j.mass));
+        r_cm.push_back(lbr_vector(j.r_cm));
+        inertia.push_back(lbr_matrix(j.inertia));
         q_min.push_back(lbr_number(j.limits.q_min.value_or(-kNoLimit)));
         q_max.push_back(lbr_number(j.limits.q_max.value_or(kNoLimit)));
     }
@@ -59,6 +73,9 @@ std::string ik_model_text(const robot::RobotDescription& robot, IkMethod method,
     text += fmt::format("    r = {{{}}},\n    R = {{{}}},\n", fmt::join(r, ", "), fmt::join(R, ", "));
     text += fmt::format("    q_min = {{{}}},\n    q_max = {{{}}}", fmt::join(q_min, ", "),
                         fmt::join(q_max, ", "));
+    if (method == IkMethod::PassiveBodies)
+        text += fmt::format(",\n    m = {{{}}},\n    r_CM = {{{}}},\n    I = {{{}}}", fmt::join(mass, ", "),
+                            fmt::join(r_cm, ", "), fmt::join(inertia, ", "));
     for (const std::string& m : modifications) text += fmt::format(",\n    {}", m);
     text += fmt::format(");\nend {};\n", name);
     return text;
