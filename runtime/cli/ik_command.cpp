@@ -1,4 +1,4 @@
-// `lbrm ik FILE --target x,y,z,roll,pitch,yaw [--seed q1,...] [--method lagrange|passive]`:
+// `lbrm ik FILE --target x,y,z,roll,pitch,yaw [--seed q1,...] [--method lagrange|passive|passive-bodies]`:
 // inverse kinematics of the model's arm with the stdlib's IK models (runtime/ik), one target;
 // with --sample N the TRAC-IK benchmark protocol on a set of N targets instead.
 #include "runtime/cli/atomic_file.hpp"
@@ -40,7 +40,7 @@ bool read_settings(const ParsedOptions& options, ik::IkSettings& s, std::string&
     if (auto m = options.value("method")) {
         auto method = ik::parse_method(*m);
         if (!method) {
-            error = fmt::format("--method: `{}` is not a method (lagrange, passive)", *m);
+            error = fmt::format("--method: `{}` is not a method (lagrange, passive, passive-bodies)", *m);
             return false;
         }
         s.method = *method;
@@ -181,7 +181,7 @@ bool check_arm(const robot::RobotDescription& robot, ik::IkMethod method, syntax
         }
     if (method == ik::IkMethod::Lagrange && robot.dof() < 6) {
         diags.error("L102", {}, fmt::format("the Lagrange method needs at least 6 joints (the arm "
-                                            "has {}): use --method passive", robot.dof()));
+                                            "has {}): use --method passive or passive-bodies", robot.dof()));
         return false;
     }
     return true;
@@ -278,11 +278,12 @@ Command ik_command() {
     c.name = "ik";
     c.summary = "inverse kinematics of a robot model with the stdlib's Lagrange or passive-chain IK";
     c.usage = "lbrm ik FILE (--target x,y,z,roll,pitch,yaw | --sample N | --trajectory FILE) "
-              "[--method lagrange|passive] "
+              "[--method lagrange|passive|passive-bodies] "
               "[--seed q1,...] [options]";
     c.description =
         "Builds the IK model of FILE's arm (its description table and joint limits in\n"
-        "Lbrm.IK.LagrangeFromSeed or Lbrm.IK.PassiveChain), compiles it once and solves:\n"
+        "Lbrm.IK.LagrangeFromSeed, Lbrm.IK.PassiveChain, or Lbrm.IK.PassiveBodyChain with the\n"
+        "arm's masses for passive-bodies), compiles it once and solves:\n"
         "  --target  one flange pose in frame_a (m; rad, R = Rz(yaw) Ry(pitch) Rx(roll), as\n"
         "            `lbrm fk` prints it), from --seed (default: the middle of the limits);\n"
         "            prints the joint angles, the pose error left (target minus reached:\n"
@@ -316,7 +317,7 @@ Command ik_command() {
     std::vector<OptionSpec> own = {
         {"target", 0, "x,y,z,roll,pitch,yaw", false, "the flange pose wanted, in frame_a"},
         {"seed", 0, "q1,q2,...", false, "where the solution starts (default: mid-limits)"},
-        {"method", 'm', "lagrange|passive", false, "the IK method (default lagrange)"},
+        {"method", 'm', "lagrange|passive|passive-bodies", false, "the IK method (default lagrange)"},
         {"sample", 0, "N", false, "benchmark on N targets instead of one"},
         {"random-seed", 0, "S", false, "seed of the benchmark's draws (default 1)"},
         {"set", 0, "random|singular|unreachable", false, "the benchmark's target set"},

@@ -49,9 +49,9 @@ void print_solution(std::ostream& out, const ik::IkSolver& solver, const std::st
 
 bool print_chain_modes(std::ostream& out, ik::IkSolver& solver, const Eigen::Isometry3d& target,
                        const ik::IkSolution& s, syntax::Diagnostics& diags) {
-    if (solver.settings().method != ik::IkMethod::Passive) {
+    if (solver.settings().method == ik::IkMethod::Lagrange) {
         diags.error("L101", {}, "--linearize: the Lagrange model has no states (it is algebraic); "
-                                "linearize the passive chain (--method passive)");
+                                "linearize a passive chain (--method passive or passive-bodies)");
         return false;
     }
     solver.set_query(target, s.q);

@@ -58,7 +58,7 @@ std::vector<double> eigenvalues_after(const std::string& text, const std::string
         int index = 0;
         double value = 0;
         std::string next;
-        if (line.rfind("    ", 0) != 0 || !(words >> index >> value >> next)) continue;
+        if (line.rfind("   ", 0) != 0 || line.rfind("       ", 0) == 0 || !(words >> index >> value >> next)) continue;
         if (next != "tau" && next != "neutral" && next != "unstable") {
             out.push_back(std::nan(""));  // a complex pair
             continue;
@@ -184,6 +184,26 @@ TEST_CASE("lbrm ik --method passive --linearize: six task-space modes at -1/tau"
         CHECK(ev[k] > -50.5);
         CHECK(ev[k] < -40);
     }
+}
+
+TEST_CASE("lbrm ik --method passive-bodies --linearize: the task-space modes cluster at -1/tau") {
+    Run r = run({"ik", iiwa, "--target", "0.3,0.2,0.8,0.5,0.4,0.3", "--method", "passive-bodies",
+                 "--linearize"});
+    CAPTURE(r.out);
+    CAPTURE(r.err);
+    REQUIRE(r.code == exit_ok);
+    CHECK(contains(r.out, "14 states"));  // q and the joint speeds of the arm's bodies
+    std::vector<double> ev = eigenvalues_after(r.out, "passive chain at the solution");
+    REQUIRE(ev.size() == 14);
+    // the self-motion (no joint springs: about 0), then the six task-space modes and the
+    // self-motion's speed at -1/tau = -20 (tau = 0.05); every other mode is faster
+    CHECK(std::abs(ev[0]) < 0.1);
+    for (std::size_t k = 1; k < 7; ++k) {
+        CAPTURE(k);
+        CHECK(ev[k] > -21);
+        CHECK(ev[k] < -19);
+    }
+    for (std::size_t k = 7; k < 14; ++k) CHECK(ev[k] < -19);
 }
 
 TEST_CASE("lbrm linearize prints a model's eigenvalue, --matrix its A") {
