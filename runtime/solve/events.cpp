@@ -17,6 +17,9 @@ namespace lbrm::solve {
 namespace {
 constexpr std::size_t kMaxMixedSize = 400;  ///< IDA components up to which mixed systems are solved
 constexpr int kMaxNewton = 20;
+/// algebraic components up to which each output row solves them (a dense finite-difference
+/// Newton: n + 1 residuals an iteration)
+constexpr std::size_t kMaxOutputNewton = 64;
 constexpr int kMaxRelationRounds = 16;
 constexpr std::size_t kMaxCyclingRelations = 8;
 
@@ -273,6 +276,17 @@ EventOutcome EventHandler::iterate(double t, double* y, double* yp, std::int32_t
     for (std::size_t k = 0; k < relations_before_.size(); ++k)
         if (m_.frame[rel + k] != relations_before_[k]) out.changed = true;
     return out;
+}
+
+bool EventHandler::settle_algebraic(double t, double* y, double* yp) {
+    if (!has_algebraic_ || unknowns_.size() > kMaxOutputNewton) return false;
+    const std::size_t n = m_.size();
+    saved_y_.assign(y, y + n);
+    saved_yp_.assign(yp, yp + n);
+    if (newton(t, y, yp)) return true;
+    std::copy(saved_y_.begin(), saved_y_.end(), y);
+    std::copy(saved_yp_.begin(), saved_yp_.end(), yp);
+    return false;
 }
 
 bool EventHandler::newton(double t, double* y, double* yp) {

@@ -47,6 +47,12 @@ public:
     /// not initial()`, `when time >= t0`): then an event iteration follows at the start time
     /// (Modelica 8.6: the initialization is followed by an event at the start).
     bool fires_after_initialization();
+    /// Solves the algebraic components of y (the tearing variables of nonlinear loops) at an
+    /// instant inside a step, the states and relations held: IDA leaves them out of its error
+    /// test, so its interpolation of them between steps is not a solution (of a model with no
+    /// states, nothing bounds its steps). False, y and y' unchanged, where there are none, too
+    /// many for a dense Newton at every output row, or Newton fails.
+    bool settle_algebraic(double t, double* y, double* yp);
     /// The event iteration at time t on y, y' (reinit writes into y).
     EventOutcome iterate(double t, double* y, double* yp, std::int32_t max_iterations,
                          syntax::Diagnostics& diags);
@@ -79,6 +85,7 @@ private:
     std::vector<std::vector<std::size_t>> clauses_;
     std::vector<std::size_t> firing_;  ///< branches firing at this event iteration
     std::vector<double> branch_values_, last_values_, reinit_values_;
+    std::vector<double> saved_y_, saved_yp_;
 };
 
 }  // namespace lbrm::solve

@@ -209,6 +209,7 @@ bool Run::emit_outputs_until(double t, bool inclusive) {
         ++next_output_;
         if (to <= t_ - SampleClock::time_epsilon(t_)) continue;  // already written (an event row)
         if (!ida_->interpolate(std::min(to, t))) continue;
+        events_->settle_algebraic(std::min(to, t), ida_->interpolated_y(), ida_->interpolated_yp());
         ida_->derivatives_explicit(std::min(to, t), ida_->interpolated_y(), ida_->interpolated_yp());
         // the integrator's steps need not meet a point where a block is singular or a function
         // fails, an output instant can: it must not be written as NaN
