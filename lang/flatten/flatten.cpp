@@ -180,8 +180,12 @@ void Flattener::create_variables(Instance* node) {
             case ast::Variability::Parameter: v.variability = flat::Variability::Parameter; break;
             case ast::Variability::Constant: v.variability = flat::Variability::Constant; break;
             }
+            // (a top-level input with a binding is given by it, as a Modelica tool simulates it:
+            // an unknown with its equation, not a value the caller supplies)
             if (top) {
-                v.causality = node->prefix.causality == ast::Causality::Input    ? flat::Causality::Input
+                const bool bound = node->mod && node->mod->binding;
+                v.causality = node->prefix.causality == ast::Causality::Input
+                                  ? (bound ? flat::Causality::None : flat::Causality::Input)
                               : node->prefix.causality == ast::Causality::Output ? flat::Causality::Output
                                                                                  : flat::Causality::None;
             }
