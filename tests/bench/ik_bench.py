@@ -9,8 +9,9 @@ The chain files are written from the URDFs by tests/robot/urdf_chain.py (limits 
 Solvers run: nr_jl (TRAC-IK's loop of KDL, no restarts), nr_jl_rr (TRAC-IK's KDL-RR rule:
 restart when stuck), nr_jl_rr100 (the same, also restarting after 100 steps) and lma.
 
-lbrm runs: lagrange, passive and, on the unreachable set, passive with `--modify L=0.1`
-(rotation weighed less, so the chain goes for the closest position), all with --backend
+lbrm runs: lagrange, passive, passive_bodies (the chain of the arm's own bodies) and, on the
+unreachable set, passive with `--modify L=0.1` (rotation weighed less, so the chain goes for
+the closest position), all with --backend
 (default jit). Every lbrm run writes --dump-results; its target columns must equal the peer's
 --dump-targets for the same robot, set and seed to 1e-12, and its solutions are checked with
 forward kinematics of the URDF chain (ik_lbrm.py); a mismatch is a failure (exit status 1,
@@ -25,7 +26,7 @@ ik_lbrm.shoulder_bound's from the URDF) and against KDL LMA's.
 line, success reaches a floor measured with a margin, a second run gives the same figures, and
 on the unreachable set no solver ends closer to a target than the lower bound allows. With
 --lbrm (bench.ik_smoke), lbrm's with --backend vm (no JIT compile time) on 20 targets a set of
-both robots (LBRM_SMOKE): the targets are the peer's, the results agree with the URDF's
+both robots (LBRM_SMOKE; fewer for the chain of bodies): the targets are the peer's, the results agree with the URDF's
 kinematics, success floors, a second run writes a bit-identical results file, mean_iter under a
 generous bound, on the unreachable set no result closer to its target than the lower bound and
 the passive chain with L = 0.1 within LBRM_SMOKE_LEFT_RATIO of it.
@@ -75,6 +76,7 @@ LBRM_RUNS = {
     "lagrange": (["--method", "lagrange"], ALL_SETS),
     "passive": (["--method", "passive"], ALL_SETS),
     "passive_L0.1": (["--method", "passive", "--modify", "L=0.1"], ("unreachable",)),
+    "passive_bodies": (["--method", "passive-bodies"], ALL_SETS),
 }
 LBRM_TOLERANCE = 1e-5  # lbrm ik's default --tolerance, the peer's eps
 LBRM_STEP_BUDGET, LBRM_MAX_ATTEMPTS = 20000, 50  # lbrm ik's defaults, per query
@@ -85,11 +87,19 @@ LBRM_STEP_BUDGET, LBRM_MAX_ATTEMPTS = 20000, 50  # lbrm ik's defaults, per query
 # mean_iter (integration steps; iiwa random 298, 354, singular 1781, 1246 (302 at b0b1583,
 # before 6e9a04f's run-on rule of the passive chain); Panda random 305, 177) bounded at 3x or
 # more, and on the unreachable set by the step budget.
-LBRM_SMOKE = {"iiwa14": {("unreachable", "lagrange"): 8}, "panda": {("unreachable", "lagrange"): 4}}
+# (the chain of bodies: a few targets a set, its steps cost more on the vm)
+BODIES_SMOKE = {("random", "passive_bodies"): 5, ("singular", "passive_bodies"): 5,
+                ("unreachable", "passive_bodies"): 2}
+LBRM_SMOKE = {"iiwa14": {("unreachable", "lagrange"): 8, **BODIES_SMOKE},
+              "panda": {("unreachable", "lagrange"): 4, **BODIES_SMOKE}}
+# (the chain of bodies, measured 2026-12-25 on its 5 targets: iiwa random 5, singular 5, Panda
+# random 5; mean_iter 478, 521, 970: floors one target lower, bounds about 3x)
 LBRM_SMOKE_FLOORS = {("random", "lagrange"): 90.0, ("singular", "lagrange"): 90.0,
-                     ("random", "passive"): 85.0, ("singular", "passive"): 80.0}
+                     ("random", "passive"): 85.0, ("singular", "passive"): 80.0,
+                     ("random", "passive_bodies"): 80.0, ("singular", "passive_bodies"): 80.0}
 LBRM_SMOKE_MAX_ITER = {("random", "lagrange"): 1500, ("singular", "lagrange"): 6000,
-                       ("random", "passive"): 1000, ("singular", "passive"): 4000}
+                       ("random", "passive"): 1000, ("singular", "passive"): 4000,
+                       ("random", "passive_bodies"): 3000, ("singular", "passive_bodies"): 3000}
 # the passive chain with L = 0.1 on the unreachable set: mean distance left within this factor
 # of the closest KDL's peer found (ik_peer's `at most`: bound-constrained Gauss-Newton from
 # several starts; measured iiwa 1.066, Panda 1.034)
