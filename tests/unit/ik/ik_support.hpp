@@ -6,6 +6,7 @@
 #include "lang/library/library.hpp"
 #include "lang/syntax/diagnostics.hpp"
 #include "runtime/ik/ik_model.hpp"
+#include "runtime/ik/ik_solver.hpp"
 #include "runtime/robot/model_robot.hpp"
 #include "runtime/robot/robot_description.hpp"
 
@@ -108,6 +109,26 @@ inline bool within_limits(const robot::RobotDescription& robot, const Eigen::Vec
         if ((l.q_min && v < *l.q_min) || (l.q_max && v > *l.q_max)) return false;
     }
     return true;
+}
+
+/// The pose error computed here, not by ik::pose_error: position difference and the rotation
+/// vector of R_target R_reached' to second order (its skew part); a large turn counts as 1e9.
+inline Eigen::Matrix<double, 6, 1> independent_error(const Eigen::Isometry3d& target,
+                                                     const Eigen::Isometry3d& reached) {
+    Eigen::Matrix<double, 6, 1> e;
+    e.head<3>() = target.translation() - reached.translation();
+    const Eigen::Matrix3d D = target.linear() * reached.linear().transpose();
+    e.tail<3>() = 0.5 * Eigen::Vector3d(D(2, 1) - D(1, 2), D(0, 2) - D(2, 0), D(1, 0) - D(0, 1));
+    if (D.trace() < 2.9) e.tail<3>().setConstant(1e9);  // certainly not a match
+    return e;
+}
+
+/// An IkSolver for `robot` in the workspace's library (each with its own class `name`).
+inline std::unique_ptr<ik::IkSolver> make_solver(Workspace& ws, const robot::RobotDescription& robot,
+                                                 const ik::IkSettings& settings, const std::string& name) {
+    std::unique_ptr<ik::IkSolver> s = ik::IkSolver::create(*ws.lib, robot, settings, *ws.diags, name);
+    REQUIRE_MESSAGE(s, ws.rendered());
+    return s;
 }
 
 }  // namespace ik_test

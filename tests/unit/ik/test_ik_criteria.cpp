@@ -30,14 +30,12 @@ Eigen::VectorXd self_motion(const robot::RobotDescription& robot, const Eigen::V
     return svd.matrixV().col(q.size() - 1);
 }
 
-std::unique_ptr<ik::IkSolver> make_solver(Workspace& ws, const robot::RobotDescription& robot,
+std::unique_ptr<ik::IkSolver> solver_with(Workspace& ws, const robot::RobotDescription& robot,
                                           const std::vector<std::string>& modifications,
                                           const std::string& name) {
     ik::IkSettings settings;
     settings.modifications = modifications;
-    std::unique_ptr<ik::IkSolver> s = ik::IkSolver::create(*ws.lib, robot, settings, *ws.diags, name);
-    REQUIRE_MESSAGE(s, ws.rendered());
-    return s;
+    return ik_test::make_solver(ws, robot, settings, name);
 }
 
 Eigen::VectorXd vec(std::initializer_list<double> v) {
@@ -57,7 +55,7 @@ TEST_CASE("IkSolver, Lagrange: the history is the acceleration criterion's q_las
     // terms count alike
     constexpr double T = 0.01, W = 1e-8;
     std::unique_ptr<ik::IkSolver> solver =
-        make_solver(ws, robot, {"P_qdd = 1e-8 * identity(7)", "T_s = 0.01"}, "__ik_criteria");
+        solver_with(ws, robot, {"P_qdd = 1e-8 * identity(7)", "T_s = 0.01"}, "__ik_criteria");
     REQUIRE(solver->has_history());
     const Eigen::VectorXd seed = vec({0, 0.3, 0, -1.2, 0, 0.6, 0});
     // the arm moved by d in the last sample: the acceleration criterion wants it to go on
@@ -93,7 +91,7 @@ TEST_CASE("IkSolver, Lagrange: the history is the acceleration criterion's q_las
 TEST_CASE("IkSolver, Lagrange: with the sampled weights zero the history changes no bit") {
     Workspace ws;
     const robot::RobotDescription robot = ws.robot("examples/lbr3/Lbr3Symmetric.lbr");
-    std::unique_ptr<ik::IkSolver> solver = make_solver(ws, robot, {}, "__ik_no_criteria");
+    std::unique_ptr<ik::IkSolver> solver = solver_with(ws, robot, {}, "__ik_no_criteria");
     REQUIRE(solver->has_history());
     const Eigen::VectorXd seed = vec({0, 0.3, 0, -1.2, 0, 0.6, 0});
     const Eigen::Isometry3d target =

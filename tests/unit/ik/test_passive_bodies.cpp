@@ -17,27 +17,10 @@
 
 using namespace lbrm;
 using ik_test::Workspace;
+using ik_test::independent_error;
+using ik_test::make_solver;
 
 namespace {
-
-/// Position difference and the rotation vector (to second order) of R_target R_reached',
-/// computed here rather than by ik::pose_error.
-Eigen::Matrix<double, 6, 1> independent_error(const Eigen::Isometry3d& target,
-                                              const Eigen::Isometry3d& reached) {
-    Eigen::Matrix<double, 6, 1> e;
-    e.head<3>() = target.translation() - reached.translation();
-    const Eigen::Matrix3d D = target.linear() * reached.linear().transpose();
-    e.tail<3>() = 0.5 * Eigen::Vector3d(D(2, 1) - D(1, 2), D(0, 2) - D(2, 0), D(1, 0) - D(0, 1));
-    if (D.trace() < 2.9) e.tail<3>().setConstant(1e9);  // a large turn: certainly not a match
-    return e;
-}
-
-std::unique_ptr<ik::IkSolver> make_solver(Workspace& ws, const robot::RobotDescription& robot,
-                                          const ik::IkSettings& settings, const std::string& name) {
-    std::unique_ptr<ik::IkSolver> s = ik::IkSolver::create(*ws.lib, robot, settings, *ws.diags, name);
-    REQUIRE_MESSAGE(s, ws.rendered());
-    return s;
-}
 
 ik::IkSettings bodies(int max_attempts = 50) {
     ik::IkSettings s;
