@@ -123,6 +123,25 @@ inline Eigen::Matrix<double, 6, 1> independent_error(const Eigen::Isometry3d& ta
     return e;
 }
 
+/// The checks of a solved reachable target (drawn as the flange pose of q_drawn): converged,
+/// the pose reproduced within 1e-5 per component by an independent forward kinematics, the
+/// limits held, and the error it reports the one of its answer.
+inline void check_reached(const robot::RobotDescription& robot, const Eigen::Isometry3d& target,
+                          const Eigen::VectorXd& q_drawn, const ik::IkSolution& s) {
+    CAPTURE(robot.name);
+    CAPTURE(q_drawn.transpose());
+    CAPTURE(s.failure);
+    CAPTURE(s.attempts);
+    CHECK(s.converged);
+    REQUIRE(s.q.size() == q_drawn.size());
+    const auto e = independent_error(target, robot::forward_kinematics(robot, s.q));
+    CAPTURE(e.transpose());
+    CHECK(e.cwiseAbs().maxCoeff() <= 1e-5);
+    CHECK(within_limits(robot, s.q));
+    CHECK(s.within_limits);
+    CHECK((s.error - ik::pose_error(target, robot::forward_kinematics(robot, s.q))).norm() < 1e-15);
+}
+
 /// An IkSolver for `robot` in the workspace's library (each with its own class `name`).
 inline std::unique_ptr<ik::IkSolver> make_solver(Workspace& ws, const robot::RobotDescription& robot,
                                                  const ik::IkSettings& settings, const std::string& name) {

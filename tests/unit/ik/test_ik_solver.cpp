@@ -36,21 +36,9 @@ void solve_reachable(const robot::RobotDescription& robot, ik::IkMethod method, 
         const Eigen::VectorXd q_drawn = ik_test::random_q(robot, rng);
         const Eigen::Isometry3d target = robot::forward_kinematics(robot, q_drawn);
         ik::IkSolution s = solver->solve(target, seed_q);
-        CAPTURE(robot.name);
         CAPTURE(ik::method_name(method));
         CAPTURE(k);
-        CAPTURE(q_drawn.transpose());
-        CAPTURE(s.failure);
-        CAPTURE(s.attempts);
-        CHECK(s.converged);
-        REQUIRE(s.q.size() == q_drawn.size());
-        const auto e = independent_error(target, robot::forward_kinematics(robot, s.q));
-        CAPTURE(e.transpose());
-        CHECK(e.cwiseAbs().maxCoeff() <= 1e-5);
-        CHECK(ik_test::within_limits(robot, s.q));
-        CHECK(s.within_limits);
-        // the error it reports is the one of its answer
-        CHECK((s.error - ik::pose_error(target, robot::forward_kinematics(robot, s.q))).norm() < 1e-15);
+        ik_test::check_reached(robot, target, q_drawn, s);
         CHECK(s.attempts >= 1);
         CHECK(s.attempts <= settings.max_attempts);
     }

@@ -52,19 +52,8 @@ void solve_reachable(const std::string& file, int count, std::uint64_t seed) {
         const Eigen::VectorXd q_drawn = ik_test::random_q(robot, rng);
         const Eigen::Isometry3d target = robot::forward_kinematics(robot, q_drawn);
         ik::IkSolution s = solver->solve(target, seed_q);
-        CAPTURE(robot.name);
         CAPTURE(k);
-        CAPTURE(q_drawn.transpose());
-        CAPTURE(s.failure);
-        CAPTURE(s.attempts);
-        CHECK(s.converged);
-        REQUIRE(s.q.size() == q_drawn.size());
-        const auto e = independent_error(target, robot::forward_kinematics(robot, s.q));
-        CAPTURE(e.transpose());
-        CHECK(e.cwiseAbs().maxCoeff() <= 1e-5);
-        CHECK(ik_test::within_limits(robot, s.q));
-        CHECK(s.within_limits);
-        CHECK((s.error - ik::pose_error(target, robot::forward_kinematics(robot, s.q))).norm() < 1e-15);
+        ik_test::check_reached(robot, target, q_drawn, s);
         CHECK(s.steps > 0);
     }
 }
