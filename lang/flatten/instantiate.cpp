@@ -409,7 +409,11 @@ bool Flattener::check_prefixes(Instance* node, const ast::Element* el) {
             }
         }
     }
-    if (p.causality != ast::Causality::None && cls->builtin == BuiltinType::None) {
+    // the declaration's causality, or that of a short class's prefix (`connector InputC =
+    // input C;`): either conflicts with an element's own (4.4.2.2)
+    const ast::Causality given =
+        p.causality != ast::Causality::None ? p.causality : cls->type_prefix.causality;
+    if (given != ast::Causality::None && cls->builtin == BuiltinType::None) {
         tree.elaborate(cls);
         for (const auto& e : cls->elements) {
             if (e.element && !e.is_class &&
@@ -417,7 +421,7 @@ bool Flattener::check_prefixes(Instance* node, const ast::Element* el) {
                 diags.error("S035", el->span,
                             fmt::format("`{}` on `{}` conflicts with the causality of its element "
                                         "`{}`",
-                                        p.causality == ast::Causality::Input ? "input" : "output",
+                                        given == ast::Causality::Input ? "input" : "output",
                                         node->name, e.name));
                 return false;
             }
