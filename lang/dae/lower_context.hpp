@@ -80,6 +80,21 @@ private:
     EquationSystem& system_;
 };
 
+/// The equations `v = e` that give continuous unknowns explicitly, which gradient() follows
+/// (lower_gradient.cpp); found on the first gradient.
+struct ExplicitDefinitions {
+    struct Definition {
+        std::int32_t equation = -1;         ///< into FlatModel::equations
+        std::int32_t element = 0;           ///< of its left side, row-major
+        std::int32_t second_equation = -1;  ///< another equation giving it (ambiguous), or -1
+    };
+    bool built = false;
+    std::unordered_map<std::int32_t, Definition> of_symbol;
+    std::unordered_map<std::int32_t, std::vector<NodeId>> right_sides;  ///< equation -> elements
+    /// symbol -> its definition in the variables no equation gives (for an x no equation gives)
+    std::unordered_map<std::int32_t, NodeId> expanded;
+};
+
 /// A lowered value: a scalar (dims empty, one element) or an array in row-major order.
 struct LoweredValue {
     std::vector<std::int64_t> dims;
@@ -175,7 +190,17 @@ public:
 private:
     NodeId builtin(const flat::Expr& e);
     NodeId der(const flat::Expr& e);
+    // ---- lower_gradient.cpp
     NodeId gradient(const flat::Expr& e);
+    void find_explicit_definitions();
+    bool is_explicitly_defined(std::int32_t s) const;
+    /// The right side of the equation giving s explicitly; kNoNode after an error (reported at use).
+    NodeId definition_of(std::int32_t s, syntax::Span use);
+    /// f with every explicitly given symbol but x replaced by its definition, recursively;
+    /// kNoNode after an error. `expanded` memoizes the definitions so replaced.
+    NodeId expand_definitions(NodeId f, std::int32_t x, syntax::Span use,
+                              std::unordered_map<std::int32_t, NodeId>& expanded);
+    ExplicitDefinitions explicit_definitions_;
     NodeId index(const flat::Expr& e);
     NodeId constant_of(const expr::Value& v, syntax::Span span);
     bool call_arguments(const flat::Expr& call, std::vector<NodeId>& out);

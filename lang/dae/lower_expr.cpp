@@ -206,31 +206,6 @@ NodeId Lowerer::der(const flat::Expr& e) {
     return d.node;
 }
 
-// gradient(f, x) after scalarization: x one scalar variable. The partial derivative of the
-// expression f as written: every other variable in f is held fixed, even where equations tie
-// it to x (so a criterion is written out in x, not through variables computed from x).
-NodeId Lowerer::gradient(const flat::Expr& e) {
-    if (e.args.size() != 2 || !e.args[0] || !e.args[1]) return kNoNode;
-    const flat::Expr& x = *e.args[1];
-    std::int32_t s = -1;
-    if (x.kind == ExprKind::Var && static_cast<std::size_t>(x.index) < system.symbol_of_variable.size())
-        s = system.symbol_of_variable[static_cast<std::size_t>(x.index)];
-    if (s < 0) {
-        diags.error("R008", x.span, "`gradient(f, x)` needs a variable x (or an array of variables), "
-                                    "not a parameter or an expression");
-        return kNoNode;
-    }
-    NodeId f = scalar(*e.args[0]);
-    if (f == kNoNode) return kNoNode;
-    auto d = symbolic::partial_derivative(system.dag, f, s, rules);
-    if (!d) {
-        diags.error("R008", e.span, fmt::format("cannot differentiate `f` of `gradient` by `{}`: {}",
-                                                system.symbols[static_cast<std::size_t>(s)].name, d.failure));
-        return kNoNode;
-    }
-    return d.node;
-}
-
 NodeId Lowerer::builtin(const flat::Expr& e) {
     symbolic::Dag& dag = system.dag;
     // arguments as scalars (null = absent)
