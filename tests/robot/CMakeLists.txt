@@ -67,6 +67,14 @@ add_test(NAME robot.inverse_dynamics
                  --kdl $<TARGET_FILE:kdl_inverse_dynamics> --lbrm $<TARGET_FILE:lbrm>)
 set_tests_properties(robot.inverse_dynamics PROPERTIES LABELS robot TIMEOUT 300)
 
+# The IK's inverse dynamics (Lbrm.IK.ChainDynamics, recursive Newton-Euler as equations) of five
+# robot examples against KDL's ChainIdSolver_RNE, the base reaction F_0 through six virtual
+# base joints.
+add_test(NAME robot.ik_chain_dynamics
+         COMMAND ${LBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_chain_dynamics.py
+                 --lbrm $<TARGET_FILE:lbrm> --kdl $<TARGET_FILE:kdl_inverse_dynamics>)
+set_tests_properties(robot.ik_chain_dynamics PROPERTIES LABELS robot TIMEOUT 300)
+
 # lbrm import of the reference URDFs (issue 8): the model checks, and the forward kinematics of
 # the imported description and of the model's own equations agree with KDL's, built from the
 # same file by urdf_chain.py (the iiwa and the Panda branch, so their tips are named); the
