@@ -4,6 +4,7 @@
 #include "lang/dae/reduce_internal.hpp"
 
 #include <algorithm>
+#include <unordered_set>
 
 namespace lbrm::dae::detail {
 
@@ -15,6 +16,22 @@ std::size_t size_of(const symbolic::Dag& dag, NodeId n) {
     std::size_t size = ch.size();
     for (NodeId c : ch) size += dag.children(c).size();
     return size;
+}
+
+// The number of distinct nodes of `root`, counting stops past `limit` (returns limit + 1).
+std::size_t distinct_nodes(const symbolic::Dag& dag, NodeId root, std::size_t limit) {
+    std::unordered_set<NodeId> seen{root};
+    std::vector<NodeId> stack{root};
+    while (!stack.empty()) {
+        NodeId n = stack.back();
+        stack.pop_back();
+        for (NodeId c : dag.children(n))
+            if (seen.insert(c).second) {
+                if (seen.size() > limit) return limit + 1;
+                stack.push_back(c);
+            }
+    }
+    return seen.size();
 }
 
 }  // namespace
@@ -29,6 +46,18 @@ SparseDerivative chain_rule(symbolic::Dag& dag, symbolic::DerivativeRules& rules
         symbols_of_root = &collected;
     }
     SparseDerivative terms;
+    std::size_t varying = 0;  // symbols of root that depend on the seeds
+    for (std::int32_t s : *symbols_of_root)
+        if (const SparseDerivative* ds = derivative_of(s); ds && !ds->empty()) ++varying;
+    if (varying > 0 &&
+        distinct_nodes(dag, root, kMaxDifferentiationWork / varying) > kMaxDifferentiationWork / varying) {
+        // its partial derivatives, each about as large as root, would cost more than they
+        // are worth: the whole row is numeric
+        for (std::int32_t s : *symbols_of_root)
+            if (const SparseDerivative* ds = derivative_of(s))
+                for (const auto& [seed, d] : *ds) oversized.push_back(seed);
+        return terms;
+    }
     for (std::int32_t s : *symbols_of_root) {
         const SparseDerivative* ds = derivative_of(s);
         if (!ds || ds->empty()) continue;

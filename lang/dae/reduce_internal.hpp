@@ -126,6 +126,12 @@ using SparseDerivative = std::vector<std::pair<std::int32_t, NodeId>>;
 /// `oversized` (the caller treats them numerically), which keeps the pass linear.
 /// `symbols_of_root`: collect_symbols(root) when the caller has it already.
 inline constexpr std::size_t kMaxDerivativeSize = 64;
+/// A root whose distinct nodes times its symbols that depend on the seeds exceed this is not
+/// differentiated at all: its seeds all go to `oversized`. (A gradient() row of a criterion
+/// through an arm's inverse dynamics has some 3e3 nodes and 21 such symbols: its partial
+/// derivatives took 10 s to build and were then dropped as oversized; the largest root of the
+/// examples otherwise is 3.6e3 nodes of one symbol.)
+inline constexpr std::size_t kMaxDifferentiationWork = 1 << 13;
 SparseDerivative chain_rule(symbolic::Dag& dag, symbolic::DerivativeRules& rules, NodeId root,
                             const std::function<const SparseDerivative*(std::int32_t)>& derivative_of,
                             bool& failed, std::vector<std::int32_t>& oversized,
