@@ -62,12 +62,14 @@ std::unique_ptr<IkSolver> IkSolver::create(library::Library& lib, const robot::R
                                                   std::move(*compiled), lib.sources()));
     if (!solver->find_slots(diags)) return nullptr;
     std::string error;
-    // "auto": native code where it is built in (compiled once, it pays off over many queries)
+    // "auto": native code where it is built in (compiled once, it pays off over many queries);
+    // natively also the initialization's programs: Newton at the target runs them at every query
     if (settings.backend == "auto")
-        solver->loaded_ = solve::LoadedModel::load(solver->dae_, solver->compiled_, "jit", error);
+        solver->loaded_ = solve::LoadedModel::load(solver->dae_, solver->compiled_, "jit", error, true);
     if (!solver->loaded_)
         solver->loaded_ = solve::LoadedModel::load(
-            solver->dae_, solver->compiled_, settings.backend == "auto" ? "vm" : settings.backend, error);
+            solver->dae_, solver->compiled_, settings.backend == "auto" ? "vm" : settings.backend, error,
+            true);
     if (!solver->loaded_) {
         diags.error("N002", {}, error);
         return nullptr;

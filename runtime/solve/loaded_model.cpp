@@ -15,7 +15,8 @@ LoadedModel::LoadedModel(const dae::Dae& d, const eval::CompiledModel& m)
 }
 
 std::unique_ptr<LoadedModel> LoadedModel::load(const dae::Dae& dae, const eval::CompiledModel& model,
-                                               const std::string& backend_name, std::string& error) {
+                                               const std::string& backend_name, std::string& error,
+                                               bool native_initialization) {
     auto m = std::make_unique<LoadedModel>(dae, model);
     // The cold programs (initialization, when actions, asserts) run a few times per event at
     // most: always on the VM, which loads at once. The hot ones (residual, Jacobian, zero
@@ -53,8 +54,10 @@ std::unique_ptr<LoadedModel> LoadedModel::load(const dae::Dae& dae, const eval::
     m->assertions = load(*m->backend, model.assertions);
     for (const eval::WhenBranchCode& b : model.when_branches)
         m->actions.push_back(load(*m->backend, b.actions));
-    for (const eval::InitStep& s : model.init) m->init.push_back(load(*m->backend, s.program));
+    eval::Backend& init_on = native && native_initialization ? *native : *m->backend;
+    for (const eval::InitStep& s : model.init) m->init.push_back(load(init_on, s.program));
     if (!ok) return nullptr;
+    m->native_initialization_ = native && native_initialization;
     m->native_ = std::move(native);
     return m;
 }
@@ -115,6 +118,7 @@ void LoadedModel::upgrade_between_steps(std::chrono::steady_clock::time_point in
 }
 
 std::string LoadedModel::backend_summary() const {
+    if (native_ && native_initialization_) return "jit (events and asserts on the vm)";
     if (native_) return "jit (initialization, events and asserts on the vm)";
     if (!upgrade_) return std::string(backend->name());
     if (upgrade_->swapped) return fmt::format("vm, native (jit) from t = {:.6g}", upgrade_->time);

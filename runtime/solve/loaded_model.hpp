@@ -49,6 +49,7 @@ private:
     };
     std::unique_ptr<Upgrade> upgrade_;  ///< set when tiered
     std::unique_ptr<eval::Backend> native_;  ///< `jit`: the session the hot programs run in
+    bool native_initialization_ = false;     ///< the initialization's programs run natively too
 
 public:
 
@@ -56,8 +57,11 @@ public:
     /// The default ("") is tiered when the native back end is built in: everything starts on
     /// the VM (ready at once: a short run pays no compilation), and the hot programs move to
     /// native code once the run has lasted long enough to profit (see upgrade_between_steps).
+    /// `native_initialization`: with `jit`, the initialization's programs run natively too (for
+    /// a caller that initializes again and again, like the IK's Newton at every query).
     static std::unique_ptr<LoadedModel> load(const dae::Dae& dae, const eval::CompiledModel& model,
-                                             const std::string& backend, std::string& error);
+                                             const std::string& backend, std::string& error,
+                                             bool native_initialization = false);
 
     LoadedModel(const dae::Dae& d, const eval::CompiledModel& m);
     ~LoadedModel();
