@@ -140,9 +140,10 @@ bool add_online_criteria(const ParsedOptions& options, const Eigen::VectorXd& se
         }
         return true;
     };
-    double posture = 1e-2, speed = 0, acceleration = 0;
+    double posture = 1e-2, speed = 0, acceleration = 0, power = 0, base = 0;
     if (!weight("posture-weight", posture) || !weight("speed-weight", speed) ||
-        !weight("acceleration-weight", acceleration))
+        !weight("acceleration-weight", acceleration) || !weight("power-weight", power) ||
+        !weight("base-weight", base))
         return false;
     std::string q;
     for (Eigen::Index j = 0; j < seed.size(); ++j) q += fmt::format("{}{}", j ? ", " : "", seed[j]);
@@ -153,7 +154,20 @@ bool add_online_criteria(const ParsedOptions& options, const Eigen::VectorXd& se
         criteria.push_back(fmt::format("P_qd = {} * identity({})", speed, seed.size()));
     if (options.has("acceleration-weight"))
         criteria.push_back(fmt::format("P_qdd = {} * identity({})", acceleration, seed.size()));
-    if (options.has("speed-weight") || options.has("acceleration-weight"))
+    // the dynamic criteria: the arm's inverse dynamics in the model whenever one is asked for,
+    // even with a zero weight (then only to report its drive power and base reaction)
+    const bool dynamic = options.has("power-weight") || options.has("base-weight");
+    if (options.has("power-weight"))
+        criteria.push_back(fmt::format("P_p = {} * identity({})", power, seed.size()));
+    if (options.has("base-weight")) criteria.push_back(fmt::format("P_F = {} * identity(6)", base));
+    if (dynamic) criteria.push_back("dynamicCriteria = true");
+    if (auto text = options.value("gravity")) {
+        if (!dynamic) return error = "--gravity goes with --power-weight or --base-weight", false;
+        auto g = parse_joint_vector(*text, 3, error);
+        if (!g) return error = "--gravity gx,gy,gz: " + error, false;
+        criteria.push_back(fmt::format("g = {{{}, {}, {}}}", (*g)[0], (*g)[1], (*g)[2]));
+    }
+    if (options.has("speed-weight") || options.has("acceleration-weight") || dynamic)
         criteria.push_back(fmt::format("T_s = {}", period));
     settings.modifications.insert(settings.modifications.begin(), criteria.begin(), criteria.end());
     return true;
@@ -209,7 +223,8 @@ int run_ik(const ParsedOptions& options, CommandContext& ctx) {
                                                 : "goes with --trajectory"));
         period = *v;
     }
-    for (const char* name : {"posture-weight", "speed-weight", "acceleration-weight"})
+    for (const char* name : {"posture-weight", "speed-weight", "acceleration-weight", "power-weight",
+                             "base-weight", "gravity"})
         if (options.has(name) && !(trajectory && settings.method == ik::IkMethod::Lagrange))
             return usage(fmt::format("--{} goes with --trajectory and the Lagrange method", name));
     std::optional<PoseCommand> command;
@@ -308,6 +323,10 @@ Command ik_command() {
         "            qdd = (q - 2 q_last + q_last2) / T^2, T the --sample-period; the\n"
         "            criterion (q - q_last)' (q - q_last) is always there: W = T^2 matches it;\n"
         "            acceleration weights far above 1e6 T^4 leave Newton ill-conditioned).\n"
+        "            --power-weight W and --base-weight W add the dynamic criteria p' W p and\n"
+        "            F_0' W F_0 (p = tau .* qd the drives' powers, F_0 the force and torque on\n"
+        "            the base, from the arm's inverse dynamics at the sampled motion, with\n"
+        "            --gravity); either one, even 0, also prints them.\n"
         "A query that misses is retried from joint vectors drawn within the limits, up to\n"
         "--max-attempts runs or --step-budget integration steps; the same query always gives\n"
         "the same result. --modify changes the IK model (e.g. `--modify tau=0.02` for the\n"
@@ -339,6 +358,10 @@ Command ik_command() {
         {"speed-weight", 0, "W", false, "trajectory: weight of the sampled joint-speed criterion (0)"},
         {"acceleration-weight", 0, "W", false,
          "trajectory: weight of the sampled joint-acceleration criterion (0)"},
+        {"power-weight", 0, "W", false, "trajectory: weight of the drive-power criterion (the arm's dynamics)"},
+        {"base-weight", 0, "W", false,
+         "trajectory: weight of the base force/torque criterion (the arm's dynamics)"},
+        {"gravity", 0, "gx,gy,gz", false, "with the dynamic criteria: free fall in frame_a (0,0,-9.81)"},
         {"output", 'o', "FILE", false, "trajectory: the joint angles of every sample (CSV)"},
         arm_option(),
     };

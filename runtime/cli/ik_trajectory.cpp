@@ -111,6 +111,20 @@ Eigen::MatrixXd null_space_projector(const robot::RobotDescription& robot, const
     return P;
 }
 
+/// Sums of the dynamic criteria's quantities over the converged samples that have them.
+struct DynamicsSums {
+    std::int64_t samples = 0;
+    double power2 = 0, max_power = 0, force2 = 0, torque2 = 0;
+    void add(const ik::IkSolution& s) {
+        if (s.drive_power.size() == 0 || s.base_reaction.size() != 6) return;
+        ++samples;
+        power2 += s.drive_power.squaredNorm();
+        max_power = std::max(max_power, s.drive_power.cwiseAbs().maxCoeff());
+        force2 += s.base_reaction.head<3>().squaredNorm();
+        torque2 += s.base_reaction.tail<3>().squaredNorm();
+    }
+};
+
 }  // namespace
 
 JointMotion joint_motion(const robot::RobotDescription& robot, const std::vector<Eigen::VectorXd>& q,
@@ -151,6 +165,7 @@ void run_trajectory(std::ostream& out, ik::IkSolver& solver, const PoseCommand& 
     ik::IkHistory history{seed, seed};
     std::vector<Eigen::VectorXd> solutions;
     solutions.reserve(static_cast<std::size_t>(samples));
+    DynamicsSums dynamics;
     if (each) {
         *each << "time";
         for (std::size_t j = 1; j <= solver.robot().dof(); ++j) *each << ",q" << j;
@@ -168,6 +183,7 @@ void run_trajectory(std::ostream& out, ik::IkSolver& solver, const PoseCommand& 
         steps += s.steps;
         attempts += s.attempts;
         if (s.converged) ++converged;
+        dynamics.add(s);
         worst = std::max(worst, s.error.cwiseAbs().maxCoeff());
         q = s.q;
         history.before_last = history.last;
@@ -201,13 +217,25 @@ void run_trajectory(std::ostream& out, ik::IkSolver& solver, const PoseCommand& 
     out << fmt::format("self-motion (the null space's part): speed RMS {:.4g} rad/s, "
                        "acceleration RMS {:.4g} rad/s^2\n",
                        motion.rms_self_speed, motion.rms_self_acceleration);
+    std::string dynamic_figures;
+    if (dynamics.samples > 0) {
+        const auto m = static_cast<double>(dynamics.samples);
+        const double power = std::sqrt(dynamics.power2 / m), force = std::sqrt(dynamics.force2 / m),
+                     torque = std::sqrt(dynamics.torque2 / m);
+        out << fmt::format("dynamics (the IK model's, at the {} converged samples): drive power "
+                           "RMS {:.4g} W, max {:.4g} W; base force RMS {:.4g} N, base torque RMS "
+                           "{:.4g} N m\n",
+                           dynamics.samples, power, dynamics.max_power, force, torque);
+        dynamic_figures = fmt::format(" rms_power={:.4g} rms_base_force={:.4g} rms_base_torque={:.4g}",
+                                      power, force, torque);
+    }
     out << fmt::format("ik-online: samples={} converged={} mean_us={:.4g} median_us={:.4g} "
                        "p95_us={:.4g} max_us={:.4g} mean_newton={:.3g} max_error={:.3g} "
-                       "rms_qd={:.4g} rms_qdd={:.4g} rms_self_qd={:.4g} rms_self_qdd={:.4g}\n",
+                       "rms_qd={:.4g} rms_qdd={:.4g} rms_self_qd={:.4g} rms_self_qdd={:.4g}{}\n",
                        samples, converged, mean_us, percentile(us, 0.5), percentile(us, 0.95),
                        percentile(us, 1.0), static_cast<double>(newton) / n, worst,
                        motion.rms_speed, motion.rms_acceleration, motion.rms_self_speed,
-                       motion.rms_self_acceleration);
+                       motion.rms_self_acceleration, dynamic_figures);
 }
 
 }  // namespace lbrm::cli

@@ -43,7 +43,8 @@ JointMotion joint_motion(const robot::RobotDescription& robot, const std::vector
 
 /// Solves the command at every multiple of `period` from its first time to its last, starting
 /// from `seed` (at rest there: the first history), each sample with the last two solutions as
-/// its history; prints the statistics and a last `ik-online:` line; each sample's joint angles
+/// its history; prints the statistics (with the dynamic criteria's drive power and base
+/// reaction where the model has them) and a last `ik-online:` line; each sample's joint angles
 /// go to `each` (if given) as CSV rows `time,q1,...,converged`.
 void run_trajectory(std::ostream& out, ik::IkSolver& solver, const PoseCommand& command,
                     double period, const Eigen::VectorXd& seed, std::ostream* each);

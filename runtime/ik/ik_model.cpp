@@ -73,7 +73,7 @@ std::string ik_model_text(const robot::RobotDescription& robot, IkMethod method,
     text += fmt::format("    r = {{{}}},\n    R = {{{}}},\n", fmt::join(r, ", "), fmt::join(R, ", "));
     text += fmt::format("    q_min = {{{}}},\n    q_max = {{{}}}", fmt::join(q_min, ", "),
                         fmt::join(q_max, ", "));
-    if (method == IkMethod::PassiveBodies)
+    if (method != IkMethod::Passive)  // the chain of bodies, and Lagrange's dynamic criteria
         text += fmt::format(",\n    m = {{{}}},\n    r_CM = {{{}}},\n    I = {{{}}}", fmt::join(mass, ", "),
                             fmt::join(r_cm, ", "), fmt::join(inertia, ", "));
     for (const std::string& m : modifications) text += fmt::format(",\n    {}", m);

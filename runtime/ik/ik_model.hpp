@@ -29,7 +29,8 @@ double lower_limit(const robot::Joint& joint);
 double upper_limit(const robot::Joint& joint);
 
 /// The lbr text of `model NAME extends <method class>(n = ..., r_base = ..., ...)`, with the
-/// robot's limits (joints without them get none), for PassiveBodies its masses (m, r_CM, I),
+/// robot's limits (joints without them get none), for PassiveBodies and Lagrange its masses
+/// (m, r_CM, I: the chain's bodies, the dynamic criteria's inverse dynamics),
 /// and `modifications` (e.g. `tau = 0.02`) appended as further modifications of the extended
 /// class.
 std::string ik_model_text(const robot::RobotDescription& robot, IkMethod method,

@@ -113,6 +113,24 @@ bool IkSolver::find_slots(syntax::Diagnostics& diags) {
     }
     if (settings_.method == IkMethod::Lagrange)
         for (int i = 1; i <= 6; ++i) find(fmt::format("lambda[{}]", i), lambda_);
+    // the dynamic criteria's quantities, where the model has them (aliases resolved)
+    std::unordered_map<std::string, FrameValue> values;
+    for (const auto& [name, s] : by_name) values.emplace(name, FrameValue{s, 1, 0});
+    for (const dae::Alias& a : dae_.aliases)
+        values.emplace(dae_.system.symbols[static_cast<std::size_t>(a.symbol)].name,
+                       FrameValue{a.representative, a.sign, a.value});
+    auto dynamics = [&](const char* name, std::size_t count, std::vector<FrameValue>& into) {
+        for (std::size_t i = 1; i <= count; ++i) {
+            auto it = values.find(fmt::format("dynamics.{}[{}]", name, i));
+            if (it == values.end()) return into.clear();
+            into.push_back(it->second);
+        }
+    };
+    if (settings_.method == IkMethod::Lagrange) {
+        dynamics("power", robot_.dof(), power_);
+        dynamics("F_0", 6, base_);
+        if (base_.empty()) power_.clear();
+    }
     // the sampled criteria's history, where the model has it (all of it or none)
     std::vector<std::int32_t> last, last2;
     for (std::size_t i = 1; i <= robot_.dof(); ++i) {
@@ -159,6 +177,10 @@ void IkSolver::set_inputs(const Eigen::Isometry3d& target, const Eigen::VectorXd
         set_slot(q_last_[i], history_.last[static_cast<Eigen::Index>(i)]);
         set_slot(q_last2_[i], history_.before_last[static_cast<Eigen::Index>(i)]);
     }
+}
+
+double IkSolver::value(const FrameValue& v) const {
+    return v.symbol < 0 ? v.offset : v.sign * loaded_->slot(v.symbol) + v.offset;
 }
 
 double IkSolver::solver_tolerance() const {
@@ -219,6 +241,15 @@ bool IkSolver::newton(const Eigen::Isometry3d& target, const Eigen::VectorXd& se
     return true;
 }
 
+void IkSolver::read_dynamics(IkSolution& out) const {
+    // (after Newton at the solution: the frame holds it, every variable consistent)
+    if (!has_dynamics()) return;
+    out.drive_power.resize(static_cast<Eigen::Index>(power_.size()));
+    for (std::size_t i = 0; i < power_.size(); ++i) out.drive_power[static_cast<Eigen::Index>(i)] = value(power_[i]);
+    out.base_reaction.resize(6);
+    for (std::size_t i = 0; i < base_.size(); ++i) out.base_reaction[static_cast<Eigen::Index>(i)] = value(base_[i]);
+}
+
 bool IkSolver::judge(const Eigen::Isometry3d& target, const Eigen::VectorXd& q, IkSolution& out,
                      double& best) {
     const auto n = static_cast<Eigen::Index>(robot_.dof());
@@ -265,6 +296,7 @@ IkSolution IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorX
         if (settings_.method == IkMethod::Lagrange) {
             if (newton(target, from, from, nullptr, out, q) && judge(target, q, out, best)) {
                 out.converged = true;
+                read_dynamics(out);
                 break;
             }
             Eigen::VectorXd path;
@@ -274,6 +306,7 @@ IkSolution IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorX
                 Eigen::VectorXd lambda = path.tail(static_cast<Eigen::Index>(lambda_.size()));
                 if (newton(target, from, path.head(n), &lambda, out, q) && judge(target, q, out, best)) {
                     out.converged = true;
+                    read_dynamics(out);
                     break;
                 }
             } else if (path.size() > n) {

@@ -53,6 +53,10 @@ struct IkSolution {
     std::int64_t steps = 0, newton_iterations = 0, residual_evaluations = 0;
     double seconds = 0;
     std::string failure;        ///< why the last failed attempt failed (empty if none failed)
+    /// The dynamic criteria's quantities at the solution, where the model has them (Lagrange
+    /// with Lbrm.IK.DynamicCriteria present; empty otherwise, and when not converged): the
+    /// drives' powers (W) and the force and torque on the base (N, N m, frame_a).
+    Eigen::VectorXd drive_power, base_reaction;
 };
 
 /// The solutions of the last two samples of an IK solved once a sample: the input q_history of
@@ -86,7 +90,18 @@ public:
     /// Whether the model has the input q_history a history sets.
     bool has_history() const { return !q_last_.empty(); }
 
+    /// Whether the model has the dynamic criteria's inverse dynamics (IkSolution::drive_power).
+    bool has_dynamics() const { return !power_.empty(); }
+
 private:
+    /// A variable's value in the frame: sign * frame[symbol] + offset (an alias resolved).
+    struct FrameValue {
+        std::int32_t symbol = -1;  ///< -1: the constant `offset`
+        double sign = 1, offset = 0;
+    };
+    double value(const FrameValue& v) const;
+    /// Fills out's drive_power and base_reaction from the frame (right after Newton converged).
+    void read_dynamics(IkSolution& out) const;
     double solver_tolerance() const;
     IkSolver(robot::RobotDescription robot, IkSettings settings, dae::Dae dae,
              eval::CompiledModel compiled, const syntax::SourceManager& sources);
@@ -118,6 +133,7 @@ private:
     std::vector<std::int32_t> lambda_;  ///< Lagrange multipliers (lagrange only)
     std::vector<std::int32_t> q_last_, q_last2_;  ///< q_history's rows (empty if none)
     IkHistory history_;  ///< of the query being solved
+    std::vector<FrameValue> power_, base_;  ///< dynamics.power, dynamics.F_0 (empty if none)
     std::vector<double> lower_, upper_;  ///< where restarts are drawn
 };
 

@@ -349,6 +349,53 @@ TEST_CASE("lbrm ik --trajectory: the sampled speed and acceleration criteria cal
     CHECK(file("acceleration.csv") != file("none.csv"));
 }
 
+TEST_CASE("lbrm ik --trajectory: the drive-power and base-reaction criteria lower what they weigh") {
+    lbrm::test::TempDir dir("ik_dynamic_criteria");
+    const std::string command = dir.write("command.csv",
+                                          "time,x,y,z,roll,pitch,yaw\n"
+                                          "0,0.21033998820976718,0,1.0090787294275987,0,0.3,0\n"
+                                          "0.2,0.21033998820976718,0.05,1.0090787294275987,0,0.3,0.1\n");
+    const std::string lbr3 = LBRM_SOURCE_DIR "/examples/lbr3/Lbr3Symmetric.lbr";
+    auto online = [&](const std::vector<std::string>& more, const std::string& out) {
+        std::vector<std::string> args = {"ik", lbr3, "--trajectory", command, "--sample-period", "0.01",
+                                         "--seed", "0,0.3,0,-1.2,0,0.6,0", "-o", (dir.path / out).string()};
+        args.insert(args.end(), more.begin(), more.end());
+        Run r = run(args);
+        CAPTURE(r.out);
+        CAPTURE(r.err);
+        REQUIRE(r.code == exit_ok);
+        CHECK(online_field(r.out, "converged") == 21);
+        CHECK(online_field(r.out, "max_error") < 1e-9);
+        return r.out;
+    };
+    auto file = [&](const std::string& name) {
+        std::ifstream in(dir.path / name);
+        std::stringstream all;
+        all << in.rdbuf();
+        return all.str();
+    };
+    const std::string plain = online({}, "plain.csv");
+    CHECK(!contains(plain, "rms_power"));  // no dynamics in the model unless asked
+    // zero weights: the dynamics only reported, the same motion
+    const std::string zero = online({"--power-weight", "0", "--base-weight", "0"}, "zero.csv");
+    CHECK(file("zero.csv") == file("plain.csv"));
+    CHECK(contains(zero, "drive power RMS"));
+    // the arm holds itself up: the base carries its weight, about 13.1 kg
+    CHECK(online_field(zero, "rms_base_force") == doctest::Approx(13.1 * 9.81).epsilon(0.1));
+    // the criteria trade the self-motion for what they weigh (measured: power 3.33 -> 2.67 W,
+    // base torque 14.9 -> 5.9 N m; in orbit, no gravity, the base force 16.1 -> 3.9 N)
+    const std::string power = online({"--power-weight", "1e-6"}, "power.csv");
+    CHECK(online_field(power, "rms_power") < 0.9 * online_field(zero, "rms_power"));
+    const std::string base = online({"--base-weight", "1e-6"}, "base.csv");
+    CHECK(online_field(base, "rms_base_torque") < 0.5 * online_field(zero, "rms_base_torque"));
+    const std::string orbit0 = online({"--base-weight", "0", "--gravity", "0,0,0"}, "orbit0.csv");
+    const std::string orbit = online({"--base-weight", "1e-3", "--gravity", "0,0,0"}, "orbit.csv");
+    CHECK(online_field(orbit0, "rms_base_force") < 0.2 * online_field(zero, "rms_base_force"));
+    CHECK(online_field(orbit, "rms_base_force") < 0.5 * online_field(orbit0, "rms_base_force"));
+    // the pose follows the command all the same
+    CHECK(online_field(orbit, "max_error") < 1e-9);
+}
+
 TEST_CASE("lbrm ik and lbrm linearize: refusals and their codes") {
     lbrm::test::TempDir dir("ik_cli");
     auto refused = [](const std::vector<std::string>& args, const std::string& code, int exit) {
@@ -380,6 +427,8 @@ TEST_CASE("lbrm ik and lbrm linearize: refusals and their codes") {
                    "--speed-weight goes with --trajectory"));
     CHECK(contains(refused({"ik", iiwa, "--sample", "2", "--acceleration-weight", "1"}, "L101", exit_usage),
                    "--acceleration-weight goes with --trajectory"));
+    CHECK(contains(refused({"ik", iiwa, "--target", t, "--base-weight", "1"}, "L101", exit_usage),
+                   "--base-weight goes with --trajectory"));
     {
         const std::string bad = (dir.path / "bad.csv").string();
         std::ofstream(bad) << "t,x,y,z,roll,pitch,yaw\n0,1,2,3,0,0,0\n0.1,1,2\n";
@@ -397,6 +446,12 @@ TEST_CASE("lbrm ik and lbrm linearize: refusals and their codes") {
         refused({"ik", iiwa, "--trajectory", bad, "--acceleration-weight", "inf"}, "L101", exit_usage);
         refused({"ik", iiwa, "--trajectory", bad, "--method", "passive", "--speed-weight", "1"}, "L101",
                 exit_usage);
+        CHECK(contains(refused({"ik", iiwa, "--trajectory", bad, "--gravity", "0,0,0"}, "L101", exit_usage),
+                       "--gravity goes with --power-weight or --base-weight"));
+        CHECK(contains(refused({"ik", iiwa, "--trajectory", bad, "--base-weight", "1", "--gravity", "0,0"},
+                               "L101", exit_usage),
+                       "--gravity gx,gy,gz"));
+        refused({"ik", iiwa, "--trajectory", bad, "--power-weight", "-2"}, "L101", exit_usage);
     }
     CHECK(contains(refused({"ik", iiwa, "--target", t, "--linearize"}, "L101", exit_model),
                    "--method passive"));
