@@ -35,6 +35,7 @@ const std::vector<Entry>& table() {
         {Builtin::Delay, "delay", {"expr", "delayTime", "delayMax"}},
         {Builtin::Cardinality, "cardinality", {"c"}},
         {Builtin::Gradient, "gradient", {"f", "x"}},
+        {Builtin::Jacobian, "jacobian", {"h", "x"}},
         {Builtin::Sin, "sin", {"u"}},
         {Builtin::Cos, "cos", {"u"}},
         {Builtin::Tan, "tan", {"u"}},
@@ -130,7 +131,8 @@ bool is_dynamic_builtin(Builtin b) {
     case Builtin::Reinit:
     case Builtin::Delay:
     case Builtin::Cardinality:
-    case Builtin::Gradient: return true;
+    case Builtin::Gradient:
+    case Builtin::Jacobian: return true;
     default: return false;
     }
 }

@@ -102,6 +102,7 @@ std::optional<Value> Evaluator::builtin(const Expr& e) {
     case Builtin::Delay:
     case Builtin::Cardinality:
     case Builtin::Gradient:
+    case Builtin::Jacobian:
         error("S220", e.span, fmt::format("`{}` is not a compile-time constant", name));
         return std::nullopt;
     case Builtin::NoEvent:

@@ -798,6 +798,22 @@ std::optional<Shaped> Scalarizer::builtin(const Expr& e) {
         for (ExprPtr& xi : x->elems) xi = call(b, {scalar_f, xi}, e.span);
         return x;
     }
+    case Builtin::Jacobian: {  // gradient(h[i], x[j]) for each element of h and of x
+        if (args.size() != 2) break;
+        auto h = arg(0);
+        auto x = arg(1);
+        if (!h || !x) return std::nullopt;
+        for (const ExprPtr& xj : x->elems)
+            if (xj->kind != ExprKind::Var)
+                return none("R008", args[1]->span, "`jacobian(h, x)` needs a variable x (or an array of "
+                                                   "variables), not a parameter or an expression");
+        Shaped out;
+        out.dims = h->dims;
+        out.dims.insert(out.dims.end(), x->dims.begin(), x->dims.end());
+        for (const ExprPtr& hi : h->elems)
+            for (const ExprPtr& xj : x->elems) out.elems.push_back(call(Builtin::Gradient, {hi, xj}, e.span));
+        return out;
+    }
     case Builtin::Smooth:
         if (args.size() != 2) break;
         return each(1, [&](const ExprPtr& x) { return call(b, {args[0], x}, e.span); });

@@ -745,6 +745,14 @@ std::optional<ExprType> Typer::builtin(const Expr& e) {
         if (!numeric_scalar(0)) return need(0, "a scalar expression `f`");
         if (t[1]->scalar != ScalarType::Real) return need(1, "a Real variable or array of variables `x`");
         return ExprType::real(t[1]->dims);
+    case Builtin::Jacobian: {  // h's shape, then x's: d h[i] / d x[j]
+        if (!count(2, 2)) return std::nullopt;
+        if (!numeric(0)) return need(0, "a numeric expression `h`");
+        if (t[1]->scalar != ScalarType::Real) return need(1, "a Real variable or array of variables `x`");
+        std::vector<std::int64_t> dims = t[0]->dims;
+        dims.insert(dims.end(), t[1]->dims.begin(), t[1]->dims.end());
+        return ExprType::real(dims);
+    }
 
     case Builtin::Sin:
     case Builtin::Cos:

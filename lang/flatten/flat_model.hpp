@@ -71,8 +71,10 @@ enum class Builtin {
     // operators of the DAE
     Der, Pre, Edge, Change, Initial, Terminal, Sample, NoEvent, Smooth, Reinit, Homotopy,
     Delay, Cardinality,
-    // lbr extension: gradient(f, x), the partial derivative of the expression f by the variable x
-    Gradient,
+    // lbr extensions: gradient(f, x) and jacobian(h, x), the derivatives of f (h) by the
+    // variable(s) x through the equations that give variables explicitly (lower_gradient.cpp);
+    // scalarization turns jacobian into gradient calls
+    Gradient, Jacobian,
     // elementary maths
     Sin, Cos, Tan, Asin, Acos, Atan, Atan2, Sinh, Cosh, Tanh, Exp, Log, Log10, Sqrt,
     Abs, Sign, Min, Max, Mod, Rem, Div, Ceil, Floor, Integer, IntegerOfEnum, RealOf, StringOf,

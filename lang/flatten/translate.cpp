@@ -714,10 +714,12 @@ flat::ExprPtr Flattener::translate_call(const ast::Expr& e, TranslateCtx& ctx) {
             tree.report_unknown("S003", "function", nm, ctx.env.cls, true);
             return nullptr;
         }
-        if (*b == flat::Builtin::Gradient && ctx.fn) {
-            diags.error("S001", e.span, "unsupported: `gradient` in a function (the compiler "
-                                        "differentiates equations, not algorithms): write the "
-                                        "derivative out, or move the criterion into an equation");
+        if ((*b == flat::Builtin::Gradient || *b == flat::Builtin::Jacobian) && ctx.fn) {
+            diags.error("S001", e.span, fmt::format("unsupported: `{}` in a function (the compiler "
+                                                    "differentiates equations, not algorithms): write "
+                                                    "the derivative out, or move the criterion into "
+                                                    "an equation",
+                                                    *b == flat::Builtin::Gradient ? "gradient" : "jacobian"));
             return nullptr;
         }
         if (!e.iterators.empty()) {

@@ -42,7 +42,7 @@ syn match lbrClassName "'\%([^'\\]\|\\.\)*'" contained
 syn match lbrEndName "\<\%(\%(if\|for\|when\|while\)\>\)\@!\h\w*" contained
 
 " Built-in operators and functions, only as calls: min, max, ... are also attribute names
-syn match lbrBuiltin "\<\%(pre\|edge\|change\|terminal\|sample\|noEvent\|smooth\|reinit\|assert\|terminate\|delay\|homotopy\|gradient\|semiLinear\|cardinality\|getInstanceName\)\ze\s*("
+syn match lbrBuiltin "\<\%(pre\|edge\|change\|terminal\|sample\|noEvent\|smooth\|reinit\|assert\|terminate\|delay\|homotopy\|gradient\|jacobian\|semiLinear\|cardinality\|getInstanceName\)\ze\s*("
 syn match lbrBuiltin "\<\%(abs\|sign\|sqrt\|div\|mod\|rem\|ceil\|floor\|integer\|sin\|cos\|tan\|asin\|acos\|atan\|atan2\|sinh\|cosh\|tanh\|exp\|log\|log10\)\ze\s*("
 syn match lbrBuiltin "\<\%(ndims\|size\|scalar\|vector\|matrix\|array\|identity\|diagonal\|zeros\|ones\|fill\|linspace\|min\|max\|sum\|product\|transpose\|outerProduct\|symmetric\|cross\|skew\|cat\)\ze\s*("
 syn match lbrBuiltin "\<Connections\.\%(root\|potentialRoot\|uniqueRoot\|uniqueRootIndices\|branch\|isRoot\|rooted\)\>"
