@@ -245,9 +245,11 @@ void IkSolver::read_dynamics(IkSolution& out) const {
     // (after Newton at the solution: the frame holds it, every variable consistent)
     if (!has_dynamics()) return;
     out.drive_power.resize(static_cast<Eigen::Index>(power_.size()));
-    for (std::size_t i = 0; i < power_.size(); ++i) out.drive_power[static_cast<Eigen::Index>(i)] = value(power_[i]);
+    for (std::size_t i = 0; i < power_.size(); ++i)
+        out.drive_power[static_cast<Eigen::Index>(i)] = value(power_[i]);
     out.base_reaction.resize(6);
-    for (std::size_t i = 0; i < base_.size(); ++i) out.base_reaction[static_cast<Eigen::Index>(i)] = value(base_[i]);
+    for (std::size_t i = 0; i < base_.size(); ++i)
+        out.base_reaction[static_cast<Eigen::Index>(i)] = value(base_[i]);
 }
 
 bool IkSolver::judge(const Eigen::Isometry3d& target, const Eigen::VectorXd& q, IkSolution& out,

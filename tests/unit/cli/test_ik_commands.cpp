@@ -285,14 +285,20 @@ double online_field(const std::string& text, const std::string& key) {
     return std::stod(text.substr(pos + key.size() + 2));
 }
 
-TEST_CASE("lbrm ik --trajectory: the sampled speed and acceleration criteria calm the self-motion") {
-    lbrm::test::TempDir dir("ik_criteria");
-    const std::string command = dir.write("command.csv",
-                                          "time,x,y,z,roll,pitch,yaw\n"
-                                          "0,0.21033998820976718,0,1.0090787294275987,0,0.3,0\n"
-                                          "0.2,0.21033998820976718,0.05,1.0090787294275987,0,0.3,0.1\n");
-    const std::string lbr3 = LBRM_SOURCE_DIR "/examples/lbr3/Lbr3Symmetric.lbr";
-    auto online = [&](const std::vector<std::string>& more, const std::string& out) {
+/// Runs of `lbrm ik --trajectory` on the LBR 3 over a 0.2 s command sampled every 10 ms (21
+/// samples, a sidestep with a turn), each checked to converge to 1e-9; their -o files by name.
+struct OnlineRuns {
+    lbrm::test::TempDir dir;
+    std::string command;
+    explicit OnlineRuns(const char* name) : dir(name) {
+        command = dir.write("command.csv",
+                            "time,x,y,z,roll,pitch,yaw\n"
+                            "0,0.21033998820976718,0,1.0090787294275987,0,0.3,0\n"
+                            "0.2,0.21033998820976718,0.05,1.0090787294275987,0,0.3,0.1\n");
+    }
+    /// stdout of a run with the options `more`, its joint angles written to `out`
+    std::string run_with(const std::vector<std::string>& more, const std::string& out) {
+        const std::string lbr3 = LBRM_SOURCE_DIR "/examples/lbr3/Lbr3Symmetric.lbr";
         std::vector<std::string> args = {"ik", lbr3, "--trajectory", command, "--sample-period", "0.01",
                                          "--seed", "0,0.3,0,-1.2,0,0.6,0", "-o", (dir.path / out).string()};
         args.insert(args.end(), more.begin(), more.end());
@@ -303,13 +309,21 @@ TEST_CASE("lbrm ik --trajectory: the sampled speed and acceleration criteria cal
         CHECK(online_field(r.out, "converged") == 21);
         CHECK(online_field(r.out, "max_error") < 1e-9);
         return r.out;
-    };
-    auto file = [&](const std::string& name) {
+    }
+    std::string file(const std::string& name) const {
         std::ifstream in(dir.path / name);
         std::stringstream all;
         all << in.rdbuf();
         return all.str();
+    }
+};
+
+TEST_CASE("lbrm ik --trajectory: the sampled speed and acceleration criteria calm the self-motion") {
+    OnlineRuns runs("ik_criteria");
+    auto online = [&](const std::vector<std::string>& more, const std::string& out) {
+        return runs.run_with(more, out);
     };
+    auto file = [&](const std::string& name) { return runs.file(name); };
     const std::string none = online({}, "none.csv");
     // zero weights: the same joint angles to the last bit as without the options
     online({"--speed-weight", "0", "--acceleration-weight", "0"}, "zero.csv");
@@ -350,30 +364,11 @@ TEST_CASE("lbrm ik --trajectory: the sampled speed and acceleration criteria cal
 }
 
 TEST_CASE("lbrm ik --trajectory: the drive-power and base-reaction criteria lower what they weigh") {
-    lbrm::test::TempDir dir("ik_dynamic_criteria");
-    const std::string command = dir.write("command.csv",
-                                          "time,x,y,z,roll,pitch,yaw\n"
-                                          "0,0.21033998820976718,0,1.0090787294275987,0,0.3,0\n"
-                                          "0.2,0.21033998820976718,0.05,1.0090787294275987,0,0.3,0.1\n");
-    const std::string lbr3 = LBRM_SOURCE_DIR "/examples/lbr3/Lbr3Symmetric.lbr";
+    OnlineRuns runs("ik_dynamic_criteria");
     auto online = [&](const std::vector<std::string>& more, const std::string& out) {
-        std::vector<std::string> args = {"ik", lbr3, "--trajectory", command, "--sample-period", "0.01",
-                                         "--seed", "0,0.3,0,-1.2,0,0.6,0", "-o", (dir.path / out).string()};
-        args.insert(args.end(), more.begin(), more.end());
-        Run r = run(args);
-        CAPTURE(r.out);
-        CAPTURE(r.err);
-        REQUIRE(r.code == exit_ok);
-        CHECK(online_field(r.out, "converged") == 21);
-        CHECK(online_field(r.out, "max_error") < 1e-9);
-        return r.out;
+        return runs.run_with(more, out);
     };
-    auto file = [&](const std::string& name) {
-        std::ifstream in(dir.path / name);
-        std::stringstream all;
-        all << in.rdbuf();
-        return all.str();
-    };
+    auto file = [&](const std::string& name) { return runs.file(name); };
     const std::string plain = online({}, "plain.csv");
     CHECK(!contains(plain, "rms_power"));  // no dynamics in the model unless asked
     // zero weights: the dynamics only reported, the same motion
