@@ -8,6 +8,9 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/SVD>
+
+#include <algorithm>
 #include <chrono>
 #include <limits>
 #include <random>
@@ -45,6 +48,27 @@ private:
 
 constexpr int kNewtonIterations = 15;
 constexpr std::int64_t kHomotopySteps = 2000;
+
+/// Whether the flange's Jacobian at q (by differences of forward_kinematics) is singular: its
+/// smallest of six singular values under 1e-3 of the largest.
+bool singular_at(const robot::RobotDescription& robot, const Eigen::VectorXd& q) {
+    if (q.size() < 6) return false;
+    const Eigen::Isometry3d at = robot::forward_kinematics(robot, q);
+    Eigen::MatrixXd J(6, q.size());
+    constexpr double h = 1e-7;
+    for (Eigen::Index j = 0; j < q.size(); ++j) {
+        Eigen::VectorXd moved = q;
+        moved[j] += h;
+        J.col(j) = pose_error(robot::forward_kinematics(robot, moved), at) / h;
+    }
+    const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(J).singularValues();
+    return sigma[5] < 1e-3 * sigma[0];
+}
+
+/// Lagrange's homotopy starts badly at a singular seed (dh/dq loses rank where its path
+/// begins: from the iiwa's stretched mid-limit seed the first attempt always failed). Such a
+/// seed is moved off the singularity by kSeedOffset, alternately up and down joint by joint.
+constexpr double kSeedOffset = 0.05;
 
 }  // namespace
 
@@ -290,6 +314,11 @@ IkSolution IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorX
     out.failure.clear();
     std::mt19937_64 rng(settings_.restart_seed);
     Eigen::VectorXd from = seed, q;
+    if (settings_.method == IkMethod::Lagrange && singular_at(robot_, seed))
+        for (Eigen::Index j = 0; j < from.size(); ++j) {
+            const auto k = static_cast<std::size_t>(j);
+            from[j] = std::clamp(seed[j] + (j % 2 ? -kSeedOffset : kSeedOffset), lower_[k], upper_[k]);
+        }
     const auto n = static_cast<Eigen::Index>(robot_.dof());
     double run_on_error = std::numeric_limits<double>::infinity();  ///< passive: of the last run
     for (int k = 0; k < settings_.max_attempts && out.steps < settings_.step_budget; ++k) {

@@ -2,7 +2,8 @@
 // solved by both methods, checked with robot::forward_kinematics independently of the solver's
 // own judgement; repeatable answers; the passive chain's closest configuration for targets it
 // cannot reach (ROKVISS's 6D target against a grid search, the iiwa stretched toward a target
-// 2 m away); the Lagrange method's refusal of arms with fewer than 6 joints; and an IK class
+// 2 m away); a singular seed moved off first (Lagrange); the Lagrange method's refusal of arms
+// with fewer than 6 joints; and an IK class
 // without the variables the solver sets (L100).
 #include "runtime/ik/ik_solver.hpp"
 #include "runtime/ik/ik_targets.hpp"
@@ -69,6 +70,28 @@ TEST_CASE("iiwa 14: random reachable targets, both methods, from the mid-limit s
     REQUIRE(iiwa.dof() == 7);
     solve_reachable(iiwa, ik::IkMethod::Lagrange, 6, 23);
     solve_reachable(iiwa, ik::IkMethod::Passive, 6, 23);
+}
+
+TEST_CASE("Lagrange, iiwa 14: the stretched mid-limit seed is moved off its singularity first") {
+    // From the seed itself the homotopy's first attempt failed at every target (dh/dq loses
+    // rank where its path starts); moved 0.05 rad off, most targets are solved at once.
+    Workspace ws;
+    const robot::RobotDescription iiwa = ws.robot("examples/robots/iiwa14.lbr");
+    ik::IkSettings settings;
+    std::unique_ptr<ik::IkSolver> solver = make_solver(ws, iiwa, settings, "__ik_singular_seed");
+    ik::TargetOptions o;
+    o.count = 12;
+    o.seed = 5;
+    std::string error;
+    auto targets = ik::make_targets(iiwa, o, error);
+    REQUIRE(targets);
+    int first = 0;
+    for (const ik::Target& t : *targets) {
+        ik::IkSolution s = solver->solve(t.pose, ik::mid_limits(iiwa));
+        CHECK(s.converged);
+        first += s.attempts == 1;
+    }
+    CHECK(first >= 8);
 }
 
 TEST_CASE("the same query twice gives the same q, bit for bit") {
