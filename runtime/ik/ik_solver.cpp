@@ -65,10 +65,13 @@ bool singular_at(const robot::RobotDescription& robot, const Eigen::VectorXd& q)
     return sigma[5] < 1e-3 * sigma[0];
 }
 
-/// Lagrange's homotopy starts badly at a singular seed (dh/dq loses rank where its path
-/// begins: from the iiwa's stretched mid-limit seed the first attempt always failed). Such a
-/// seed is moved off the singularity by kSeedOffset, alternately up and down joint by joint.
-constexpr double kSeedOffset = 0.05;
+/// A singular seed is moved off the singularity by kSeedOffset, alternately up and down joint
+/// by joint, for the Lagrange method (its homotopy cannot start there, dh/dq losing rank where
+/// its path begins: from the iiwa's stretched mid-limit seed the first attempt failed at every
+/// target) and the massless chain (slow to leave it: on the iiwa's random set 99.8 -> 99.9 %,
+/// singular set 86.5 -> 89.5 %). The chain of bodies does better from the seed itself (8.2 ms
+/// a query against 11.7 ms with the offset, 100 iiwa targets).
+constexpr double kSeedOffset = 0.1;
 
 }  // namespace
 
@@ -314,7 +317,7 @@ IkSolution IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorX
     out.failure.clear();
     std::mt19937_64 rng(settings_.restart_seed);
     Eigen::VectorXd from = seed, q;
-    if (settings_.method == IkMethod::Lagrange && singular_at(robot_, seed))
+    if (settings_.method != IkMethod::PassiveBodies && singular_at(robot_, seed))
         for (Eigen::Index j = 0; j < from.size(); ++j) {
             const auto k = static_cast<std::size_t>(j);
             from[j] = std::clamp(seed[j] + (j % 2 ? -kSeedOffset : kSeedOffset), lower_[k], upper_[k]);

@@ -74,7 +74,7 @@ TEST_CASE("iiwa 14: random reachable targets, both methods, from the mid-limit s
 
 TEST_CASE("Lagrange, iiwa 14: the stretched mid-limit seed is moved off its singularity first") {
     // From the seed itself the homotopy's first attempt failed at every target (dh/dq loses
-    // rank where its path starts); moved 0.05 rad off, most targets are solved at once.
+    // rank where its path starts); moved 0.1 rad off, most targets are solved at once.
     Workspace ws;
     const robot::RobotDescription iiwa = ws.robot("examples/robots/iiwa14.lbr");
     ik::IkSettings settings;
