@@ -1,6 +1,7 @@
 #include "runtime/cli/ik_trajectory.hpp"
 
 #include "runtime/cli/sample_statistics.hpp"
+#include "runtime/ik/flange_jacobian.hpp"
 #include "runtime/ik/pose_error.hpp"
 
 #include <Eigen/SVD>
@@ -94,15 +95,7 @@ namespace {
 /// self-motion's direction needs no more accuracy than that).
 Eigen::MatrixXd null_space_projector(const robot::RobotDescription& robot, const Eigen::VectorXd& q) {
     const Eigen::Index n = q.size();
-    const Eigen::Isometry3d at = robot::forward_kinematics(robot, q);
-    Eigen::MatrixXd J(6, n);
-    constexpr double h = 1e-7;
-    for (Eigen::Index j = 0; j < n; ++j) {
-        Eigen::VectorXd moved = q;
-        moved[j] += h;
-        J.col(j) = ik::pose_error(robot::forward_kinematics(robot, moved), at) / h;
-    }
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(ik::flange_jacobian(robot, q), Eigen::ComputeFullV);
     Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, n);
     const Eigen::VectorXd& sigma = svd.singularValues();
     for (Eigen::Index j = 0; j < n; ++j)

@@ -2,6 +2,7 @@
 
 #include "lang/dae/reduce.hpp"
 #include "lang/flatten/flatten.hpp"
+#include "runtime/ik/flange_jacobian.hpp"
 #include "runtime/ik/ik_targets.hpp"
 #include "runtime/solve/initialize.hpp"
 #include "runtime/solve/simulate.hpp"
@@ -53,15 +54,8 @@ constexpr std::int64_t kHomotopySteps = 2000;
 /// smallest of six singular values under 1e-3 of the largest.
 bool singular_at(const robot::RobotDescription& robot, const Eigen::VectorXd& q) {
     if (q.size() < 6) return false;
-    const Eigen::Isometry3d at = robot::forward_kinematics(robot, q);
-    Eigen::MatrixXd J(6, q.size());
-    constexpr double h = 1e-7;
-    for (Eigen::Index j = 0; j < q.size(); ++j) {
-        Eigen::VectorXd moved = q;
-        moved[j] += h;
-        J.col(j) = pose_error(robot::forward_kinematics(robot, moved), at) / h;
-    }
-    const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(J).singularValues();
+    const Eigen::VectorXd sigma =
+        Eigen::JacobiSVD<Eigen::MatrixXd>(flange_jacobian(robot, q)).singularValues();
     return sigma[5] < 1e-3 * sigma[0];
 }
 
@@ -70,7 +64,8 @@ bool singular_at(const robot::RobotDescription& robot, const Eigen::VectorXd& q)
 /// its path begins: from the iiwa's stretched mid-limit seed the first attempt failed at every
 /// target) and the massless chain (slow to leave it: on the iiwa's random set 99.8 -> 99.9 %,
 /// singular set 86.5 -> 89.5 %). The chain of bodies does better from the seed itself (8.2 ms
-/// a query against 11.7 ms with the offset, 100 iiwa targets).
+/// a query against 11.7 ms with the offset, 100 iiwa targets). A query with a history keeps
+/// its seed.
 constexpr double kSeedOffset = 0.1;
 
 }  // namespace
@@ -317,7 +312,10 @@ IkSolution IkSolver::solve(const Eigen::Isometry3d& target, const Eigen::VectorX
     out.failure.clear();
     std::mt19937_64 rng(settings_.restart_seed);
     Eigen::VectorXd from = seed, q;
-    if (settings_.method != IkMethod::PassiveBodies && singular_at(robot_, seed))
+    // (not while tracking: the seed is then the last sample's solution, which the criteria
+    // measure the motion from; and the test's 8 forward kinematics would cost a third of a
+    // sample)
+    if (!history && settings_.method != IkMethod::PassiveBodies && singular_at(robot_, seed))
         for (Eigen::Index j = 0; j < from.size(); ++j) {
             const auto k = static_cast<std::size_t>(j);
             from[j] = std::clamp(seed[j] + (j % 2 ? -kSeedOffset : kSeedOffset), lower_[k], upper_[k]);

@@ -7,6 +7,7 @@
 #include "lang/syntax/diagnostics.hpp"
 #include "runtime/ik/ik_model.hpp"
 #include "runtime/ik/ik_solver.hpp"
+#include "runtime/ik/ik_targets.hpp"
 #include "runtime/robot/model_robot.hpp"
 #include "runtime/robot/robot_description.hpp"
 
@@ -99,6 +100,18 @@ inline Eigen::VectorXd random_q(const robot::RobotDescription& robot, std::mt199
         q[static_cast<Eigen::Index>(j)] = u(rng);
     }
     return q;
+}
+
+/// `count` targets of the benchmark's random set (ik::make_targets) with generator seed `seed`.
+inline std::vector<ik::Target> random_targets(const robot::RobotDescription& robot, int count,
+                                              std::uint64_t seed) {
+    ik::TargetOptions o;
+    o.count = count;
+    o.seed = seed;
+    std::string error;
+    auto targets = ik::make_targets(robot, o, error);
+    REQUIRE_MESSAGE(targets, error);
+    return *targets;
 }
 
 /// Each joint within its limits (those it has).

@@ -3,6 +3,7 @@
 // q_last2 the model minimizes with, checked by the optimality of the answer (the whole
 // criterion's gradient normal to the self-motion, computed here from forward kinematics), and a
 // model whose sampled weights are zero answers the same bits whatever the history.
+#include "runtime/ik/flange_jacobian.hpp"
 #include "runtime/ik/ik_solver.hpp"
 #include "runtime/ik/ik_targets.hpp"
 #include "tests/unit/ik/ik_support.hpp"
@@ -15,18 +16,9 @@ using ik_test::Workspace;
 
 namespace {
 
-/// The unit vector spanning the null space of the flange's Jacobian at q (a 7-joint arm), by
-/// differences of robot::forward_kinematics.
+/// The unit vector spanning the null space of the flange's Jacobian at q (a 7-joint arm).
 Eigen::VectorXd self_motion(const robot::RobotDescription& robot, const Eigen::VectorXd& q) {
-    const Eigen::Isometry3d at = robot::forward_kinematics(robot, q);
-    Eigen::MatrixXd J(6, q.size());
-    constexpr double h = 1e-7;
-    for (Eigen::Index j = 0; j < q.size(); ++j) {
-        Eigen::VectorXd moved = q;
-        moved[j] += h;
-        J.col(j) = ik::pose_error(robot::forward_kinematics(robot, moved), at) / h;
-    }
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(ik::flange_jacobian(robot, q), Eigen::ComputeFullV);
     return svd.matrixV().col(q.size() - 1);
 }
 

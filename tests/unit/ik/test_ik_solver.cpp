@@ -79,14 +79,8 @@ TEST_CASE("Lagrange, iiwa 14: the stretched mid-limit seed is moved off its sing
     const robot::RobotDescription iiwa = ws.robot("examples/robots/iiwa14.lbr");
     ik::IkSettings settings;
     std::unique_ptr<ik::IkSolver> solver = make_solver(ws, iiwa, settings, "__ik_singular_seed");
-    ik::TargetOptions o;
-    o.count = 12;
-    o.seed = 5;
-    std::string error;
-    auto targets = ik::make_targets(iiwa, o, error);
-    REQUIRE(targets);
     int first = 0;
-    for (const ik::Target& t : *targets) {
+    for (const ik::Target& t : ik_test::random_targets(iiwa, 12, 5)) {
         ik::IkSolution s = solver->solve(t.pose, ik::mid_limits(iiwa));
         CHECK(s.converged);
         first += s.attempts == 1;
@@ -103,17 +97,12 @@ TEST_CASE("the same query twice gives the same q, bit for bit") {
         settings.method = method;
         std::unique_ptr<ik::IkSolver> solver =
             make_solver(ws, iiwa, settings, std::string("__twice_") + ik::method_name(method));
-        ik::TargetOptions o;
-        o.count = 4;
-        o.seed = 3;
-        std::string error;
-        auto targets = ik::make_targets(iiwa, o, error);
-        REQUIRE(targets);
+        const std::vector<ik::Target> targets = ik_test::random_targets(iiwa, 4, 3);
         // an unreachable target too: every attempt runs, restarts included
-        Eigen::Isometry3d far = (*targets)[0].pose;
-        far.translation() = (*targets)[0].shoulder + Eigen::Vector3d(1.2, 0.4, 0.3);
+        Eigen::Isometry3d far = targets[0].pose;
+        far.translation() = targets[0].shoulder + Eigen::Vector3d(1.2, 0.4, 0.3);
         std::vector<Eigen::Isometry3d> poses;
-        for (const ik::Target& t : *targets) poses.push_back(t.pose);
+        for (const ik::Target& t : targets) poses.push_back(t.pose);
         poses.push_back(far);
         std::vector<ik::IkSolution> first;
         for (const Eigen::Isometry3d& p : poses) first.push_back(solver->solve(p, ik::mid_limits(iiwa)));

@@ -199,17 +199,12 @@ TEST_CASE("passive-bodies: the same query twice gives the same q, bit for bit") 
     const robot::RobotDescription iiwa = ws.robot("examples/robots/iiwa14.lbr");
     ik::IkSettings settings = bodies(6);
     std::unique_ptr<ik::IkSolver> solver = make_solver(ws, iiwa, settings, "__bodies_twice");
-    ik::TargetOptions o;
-    o.count = 3;
-    o.seed = 3;
-    std::string error;
-    auto targets = ik::make_targets(iiwa, o, error);
-    REQUIRE(targets);
+    const std::vector<ik::Target> targets = ik_test::random_targets(iiwa, 3, 3);
     std::vector<Eigen::Isometry3d> poses;
-    for (const ik::Target& t : *targets) poses.push_back(t.pose);
+    for (const ik::Target& t : targets) poses.push_back(t.pose);
     // an unreachable target too: every attempt runs, restarts included
-    Eigen::Isometry3d far = (*targets)[0].pose;
-    far.translation() = (*targets)[0].shoulder + Eigen::Vector3d(1.2, 0.4, 0.3);
+    Eigen::Isometry3d far = targets[0].pose;
+    far.translation() = targets[0].shoulder + Eigen::Vector3d(1.2, 0.4, 0.3);
     poses.push_back(far);
     std::vector<ik::IkSolution> first;
     for (const Eigen::Isometry3d& p : poses) first.push_back(solver->solve(p, ik::mid_limits(iiwa)));
