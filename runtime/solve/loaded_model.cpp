@@ -19,7 +19,8 @@ std::unique_ptr<LoadedModel> LoadedModel::load(const dae::Dae& dae, const eval::
                                                bool native_initialization) {
     auto m = std::make_unique<LoadedModel>(dae, model);
     // The cold programs (initialization, when actions, asserts) run a few times per event at
-    // most: always on the VM, which loads at once. The hot ones (residual, Jacobian, zero
+    // most: on the VM, which loads at once (the initialization natively when the caller asks,
+    // as the IK does, whose Newton runs it at every query). The hot ones (residual, Jacobian, zero
     // crossings) run natively when asked (`jit`), or, tiered (""), once the run promises to
     // last long enough to pay for compiling them.
     std::unique_ptr<eval::Backend> native;
